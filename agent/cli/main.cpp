@@ -1,0 +1,114 @@
+// tasksync: one binary, subcommands as DESIGN.md's contract lists them.
+// Exit status: 0 done; 1 the run failed; 2 bad input (config, arguments).
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/runtime/simulator.hpp"
+
+namespace {
+
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+std::string fixed(const nlohmann::json& value, int digits = 4) {
+  if (value.is_null()) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value.get<double>());
+  return buffer;
+}
+
+void print_summary(const nlohmann::json& summary, const std::filesystem::path& out) {
+  std::printf("scenario %s (%s, law %s, Ks %g): %s in %.2f s wall\n",
+              summary["scenario"].get<std::string>().c_str(), summary["mode"].get<std::string>().c_str(),
+              summary["sync_law"].get<std::string>().c_str(), summary["Ks"].get<double>(),
+              summary["status"].get<std::string>().c_str(), summary["wall_seconds"].get<double>());
+  std::printf("  %-6s %4s %14s %18s %12s %12s\n", "agent", "dof", "track_err_end", "track_err_max>10s",
+              "detJJt(0)", "detJJt(end)");
+  for (const auto& [id, a] : summary["agents"].items()) {
+    std::printf("  %-6s %4d %14s %18s %12s %12s\n", id.c_str(), a["dof"].get<int>(),
+                fixed(a["tracking_error_final"]).c_str(), fixed(a["tracking_error_max_after_10s"]).c_str(),
+                fixed(a["det_JJt_initial"]).c_str(), fixed(a["det_JJt_final"]).c_str());
+  }
+  std::printf("  %-6s %14s %18s %18s\n", "pair", "sync_rms", "sync_rms>5s", "sync_max>10s");
+  for (const auto& p : summary["pairs"]) {
+    const std::string pair = std::to_string(p["a"].get<int>()) + "-" + std::to_string(p["b"].get<int>());
+    std::printf("  %-6s %14s %18s %18s\n", pair.c_str(), fixed(p["sync_error_rms"]).c_str(),
+                fixed(p["sync_error_rms_after_5s"]).c_str(), fixed(p["sync_error_max_after_10s"]).c_str());
+  }
+  std::printf("  sync settle time (all pairs < 1e-2 m): %s s\n", fixed(summary["sync_settle_time"]).c_str());
+  std::printf("outputs: %s/summary.json, %s/timeseries.csv\n", out.c_str(), out.c_str());
+}
+
+int check(const std::string& file, const std::vector<std::string>& overrides) {
+  const tasksync::Scenario s = tasksync::load_scenario(file, overrides);
+  std::printf("%s: ok: scenario '%s', %zu agents, %zu directed links, law %s, %ld steps of %g s\n",
+              file.c_str(), s.name.c_str(), s.agents.size(), s.links.size(),
+              tasksync::to_string(s.law).c_str(), s.steps(), s.dt);
+  for (const tasksync::LinkSpec& l : s.links) {
+    std::printf("  link %d->%d: delay in [%.3f, %.3f] s, mean %.3f s, max dT/dt %.3f, d %.3f\n",
+                s.agents[l.from].id, s.agents[l.to].id, l.delay.lower_bound(), l.delay.upper_bound(),
+                l.delay.mean(), l.delay.rate_bound(), l.d);
+  }
+  for (const std::string& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
+  return 0;
+}
+
+int simulate(const std::string& file, const std::vector<std::string>& overrides, std::string out) {
+  const tasksync::Scenario s = tasksync::load_scenario(file, overrides);
+  if (out.empty()) out = "runs/" + s.name;
+  const bool live = isatty(STDERR_FILENO);
+  const auto progress = [live](const tasksync::SimulationProgress& p) {
+    if (!live) return;
+    std::fprintf(stderr, "\r  t = %6.2f / %.2f s   worst sync error %.4f m ", p.t, p.duration,
+                 p.worst_sync_error);
+  };
+  const tasksync::SimulationResult result = tasksync::run_simulation(s, out, progress);
+  if (live) std::fprintf(stderr, "\r%60s\r", "");
+  print_summary(result.summary, out);
+  if (!result.ok) {
+    std::fprintf(stderr, "tasksync sim: run failed: %s\n", result.error.c_str());
+    return kExitFailed;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tasksync: task-space synchronization of heterogeneous manipulators (Liu & Chopra)"};
+  app.require_subcommand(1);
+  std::string scenario, out;
+  std::vector<std::string> overrides;
+
+  CLI::App* sim = app.add_subcommand("sim", "run every agent in one process (the reference)");
+  sim->add_option("scenario", scenario, "scenario YAML file")->required();
+  sim->add_option("--out", out, "output directory (default runs/<scenario name>)");
+  sim->add_option("--set", overrides, "override a scenario key: key.path=value (repeatable)");
+
+  CLI::App* chk = app.add_subcommand("check", "validate a scenario and print its links");
+  chk->add_option("scenario", scenario, "scenario YAML file")->required();
+  chk->add_option("--set", overrides, "override a scenario key: key.path=value (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  try {
+    if (*sim) return simulate(scenario, overrides, out);
+    return check(scenario, overrides);
+  } catch (const tasksync::ConfigError& e) {
+    std::fprintf(stderr, "tasksync: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tasksync: %s\n", e.what());
+    return kExitFailed;
+  }
+}

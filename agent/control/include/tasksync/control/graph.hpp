@@ -1,0 +1,42 @@
+#pragma once
+// Directed communication graph between N agents (paper Section II): link j -> i means agent i
+// receives r_j. Theorems 1 and 2 need it balanced and strongly connected.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tasksync {
+
+struct DirectedLink {
+  int from;  ///< sender j, 0-based agent index
+  int to;    ///< receiver i
+};
+
+class CommunicationGraph {
+ public:
+  /// @param agent_ids the agents' user-facing ids, used in messages; links use 0-based indices.
+  /// @throws std::invalid_argument on out-of-range indices, self-loops or repeated links.
+  CommunicationGraph(std::vector<int> agent_ids, std::vector<DirectedLink> links);
+
+  int agent_count() const { return n_; }
+  int agent_id(int index) const { return ids_[index]; }
+  const std::vector<DirectedLink>& links() const { return links_; }
+  /// Indices into links() of the links that agent i receives on.
+  const std::vector<int>& incoming(int i) const { return incoming_[i]; }
+  /// Unordered neighbour pairs (a < b) joined by a link in either direction.
+  std::vector<std::pair<int, int>> neighbour_pairs() const;
+
+  /// nullopt when balanced (every agent's in-degree equals its out-degree), else why not.
+  std::optional<std::string> balance_violation() const;
+  /// nullopt when every agent reaches every other along links, else which one is unreachable.
+  std::optional<std::string> connectivity_violation() const;
+
+ private:
+  int n_;
+  std::vector<int> ids_;
+  std::vector<DirectedLink> links_;
+  std::vector<std::vector<int>> incoming_;
+};
+
+}  // namespace tasksync

@@ -1,0 +1,104 @@
+#include "tasksync/control/task_space_controller.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tasksync {
+namespace {
+
+template <typename Vec>
+void check_gain(const Vec& gain, int expected, const char* name) {
+  if (gain.size() != expected) {
+    throw std::invalid_argument(std::string(name) + ": expected " + std::to_string(expected) +
+                                " entries, got " + std::to_string(gain.size()));
+  }
+  if (!((gain.array() > 0.0).all() && gain.allFinite())) {
+    throw std::invalid_argument(std::string(name) + ": every entry must be positive and finite");
+  }
+}
+
+}  // namespace
+
+TaskSpaceController::TaskSpaceController(const ArmModel& model, const Regressor& regressor,
+                                         ControllerGains gains)
+    : model_(model), regressor_(regressor), gains_(std::move(gains)) {
+  if (regressor.dof() != model.dof()) throw std::invalid_argument("regressor and arm differ in joint count");
+  check_gain(gains_.kt, model.dof(), "Kt");
+  check_gain(gains_.lambda, model.task_dim(), "Lambda");
+  check_gain(gains_.kj, model.task_dim(), "KJ");
+  check_gain(gains_.gamma_inv, regressor.parameter_count(), "gamma_inv");
+}
+
+ControllerState TaskSpaceController::make_state(const VecP& theta_hat0) const {
+  const int n = model_.dof(), m = model_.task_dim(), p = regressor_.parameter_count();
+  if (theta_hat0.size() != p) {
+    throw std::invalid_argument("theta_hat0: expected " + std::to_string(p) + " entries, got " +
+                                std::to_string(theta_hat0.size()));
+  }
+  ControllerState s;
+  s.theta_hat = theta_hat0;
+  s.x = s.x_tilde = s.x_tilde_dot = s.r = s.tau = VecX::Zero(m);
+  s.j = MatXQ::Zero(m, n);
+  s.v = s.a = s.s = s.psi = s.subtask_error = s.jt_tau = s.u = VecQ::Zero(n);
+  s.y = MatQP::Zero(n, p);
+  return s;
+}
+
+StepStatus TaskSpaceController::compute_output(const ArmState& arm, const TrajectorySample& desired,
+                                               ControllerState& state) const {
+  const int n = model_.dof();
+  const auto lambda = gains_.lambda.asDiagonal();
+  const VecQ& q = arm.q;
+  const VecQ& qdot = arm.qdot;
+
+  state.x = model_.forward_kinematics(q);
+  state.j = model_.jacobian(q);
+  const MatXQ& j = state.j;
+  const MatXQ j_dot = model_.jacobian_derivative(q, qdot);
+  const VecX x_dot = j * qdot;
+  state.x_tilde = state.x - desired.x;
+  state.x_tilde_dot = x_dot - desired.xdot;
+
+  // Reference task velocity and its derivative: e = Xd' - Lambda X~, e' = Xd'' - Lambda X~'.
+  const VecX e = desired.xdot - lambda * state.x_tilde;
+  const VecX e_dot = desired.xddot - lambda * state.x_tilde_dot;
+
+  // eq. (20): J+ = J^T (J J^T)^-1; for n = m this is J^-1 and the projector vanishes (eq. 6).
+  const MatXX jjt = j * j.transpose();
+  state.det_jjt = jjt.determinant();
+  if (!(state.det_jjt > kMinDetJJt)) return std::isfinite(state.det_jjt) ? StepStatus::kSingular : StepStatus::kNonFinite;
+  const MatXX jjt_inv = jjt.inverse();
+  const MatQX j_pinv = j.transpose() * jjt_inv;
+  // d/dt J+ = J'^T (JJ^T)^-1 - J^T (JJ^T)^-1 (J' J^T + J J'^T) (JJ^T)^-1
+  const MatXX jjt_dot = j_dot * j.transpose() + j * j_dot.transpose();
+  const MatQX j_pinv_dot = j_dot.transpose() * jjt_inv - j_pinv * jjt_dot * jjt_inv;
+  const MatQQ projector = MatQQ::Identity(n, n) - j_pinv * j;
+  const MatQQ projector_dot = -(j_pinv_dot * j + j_pinv * j_dot);
+
+  VecQ psi_dot(n);
+  evaluate_subtask(gains_.subtask, model_, q, qdot, state.psi, psi_dot);
+
+  // eq. (20): v, a = dv/dt exactly, s = qdot - v.
+  state.v = j_pinv * e + projector * state.psi;
+  state.a = j_pinv * e_dot + j_pinv_dot * e + projector_dot * state.psi + projector * psi_dot;
+  state.s = qdot - state.v;
+  state.r = j * state.s;                                     // eq. (7): r = X~' + Lambda X~
+  state.subtask_error = projector * (qdot - state.psi);      // eq. (21): e_N
+  regressor_.compute(q, qdot, state.v, state.a, state.y);
+  return state.r.allFinite() && state.y.allFinite() ? StepStatus::kOk : StepStatus::kNonFinite;
+}
+
+void TaskSpaceController::compute_torque(const VecX& tau, ControllerState& state) const {
+  state.tau = tau;
+  state.jt_tau = state.j.transpose() * tau;
+  // eq. (8)
+  state.u = state.y * state.theta_hat - gains_.kt.asDiagonal() * state.s -
+            state.j.transpose() * (gains_.kj.asDiagonal() * state.x_tilde) + state.jt_tau;
+}
+
+void TaskSpaceController::update_parameters(double dt, ControllerState& state) const {
+  state.theta_hat -= dt * (gains_.gamma_inv.asDiagonal() * (state.y.transpose() * state.s));  // eq. (9)
+}
+
+}  // namespace tasksync

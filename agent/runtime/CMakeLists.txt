@@ -1,0 +1,11 @@
+add_library(tasksync_runtime
+  src/config_node.cpp
+  src/scenario.cpp
+  src/agent_core.cpp
+  src/run_metrics.cpp
+  src/timeseries_writer.cpp
+  src/simulator.cpp)
+add_library(tasksync::runtime ALIAS tasksync_runtime)
+target_include_directories(tasksync_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tasksync_runtime
+  PUBLIC tasksync::control tasksync::netem yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,0 +1,44 @@
+#pragma once
+// One agent's computation: its plant and its controller, stepped in two phases so that every
+// agent's output r_i exists before anyone computes its synchronizing control. Shared by the
+// in-process simulator and (later) the networked agent process.
+
+#include <memory>
+#include <span>
+
+#include "tasksync/control/sync_law.hpp"
+#include "tasksync/runtime/scenario.hpp"
+
+namespace tasksync {
+
+class AgentCore {
+ public:
+  AgentCore(const AgentSpec& spec, int substeps);
+  AgentCore(const AgentCore&) = delete;
+  AgentCore& operator=(const AgentCore&) = delete;
+
+  int id() const { return id_; }
+  const ArmModel& model() const { return *model_; }
+  const Regressor& regressor() const { return *regressor_; }
+  const TaskSpaceController& controller() const { return controller_; }
+  const ArmState& arm() const { return arm_; }
+  const ControllerState& state() const { return state_; }
+
+  /// Phase 1 at t_k: the output r_i (state().r) from the arm state and Xd(t_k).
+  StepStatus compute_output(const TrajectorySample& desired);
+  /// Phase 2 at t_k: tau_i from the neighbours' r_j, then u (eq. 8). The neighbour span is read.
+  void compute_torque(SyncLaw law, double ks, std::span<const NeighbourOutput> neighbours);
+  /// Advances over [t_k, t_k + dt]: Theta_hat by eq. 9 (explicit Euler), the arm by RK4 under u.
+  void advance(double dt);
+
+ private:
+  int id_;
+  std::unique_ptr<PlanarArmModel> model_;
+  std::unique_ptr<PlanarArmRegressor> regressor_;
+  ArmPlant plant_;
+  TaskSpaceController controller_;
+  ArmState arm_;
+  ControllerState state_;
+};
+
+}  // namespace tasksync

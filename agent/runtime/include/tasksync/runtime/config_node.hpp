@@ -1,0 +1,66 @@
+#pragma once
+// Strict reading of YAML configuration: every error names the file, the field and what was
+// expected (exit status 2 at the CLI); unknown keys are errors, so typos never pass silently.
+
+#include <yaml-cpp/yaml.h>
+
+#include <initializer_list>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tasksync {
+
+/// Bad input: a configuration file, a field or a command-line value.
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// A YAML node with its location, for messages "FILE: FIELD: expected ...".
+class ConfigNode {
+ public:
+  ConfigNode(YAML::Node node, std::string file, std::string path);
+
+  /// Parses a file. @throws ConfigError if unreadable or malformed (with line and column).
+  static YAML::Node load_file(const std::string& file);
+  /// Parses a file and resolves `extends: BASE` (a path relative to the file, chains allowed):
+  /// the file's keys are merged over the base's. Maps merge key by key; lists of maps that all
+  /// carry an `id` merge item by id; any other value replaces the base's.
+  static YAML::Node load_with_extends(const std::string& file);
+
+  const std::string& path() const { return path_; }
+  bool has(const std::string& key) const;
+  /// Required child; @throws ConfigError "missing" when absent.
+  ConfigNode operator[](const std::string& key) const;
+  std::optional<ConfigNode> find(const std::string& key) const;
+  /// Sequence items; @throws ConfigError when not a sequence.
+  std::vector<ConfigNode> items() const;
+  bool is_sequence() const { return node_.IsSequence(); }
+  bool is_map() const { return node_.IsMap(); }
+
+  double number() const;          ///< finite number
+  double positive_number() const; ///< finite and > 0
+  int integer() const;
+  bool boolean() const;
+  std::string text() const;
+  /// Sequence of finite numbers; @param expected size, or -1 for any non-empty size.
+  std::vector<double> numbers(int expected = -1, const std::string& what = "") const;
+
+  /// @throws ConfigError naming the first key of this map not in `allowed`.
+  void expect_keys(std::initializer_list<const char*> allowed) const;
+  [[noreturn]] void fail(const std::string& expected) const;
+
+ private:
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+};
+
+/// Applies one `--set key.path=value` override to a YAML tree; the value is parsed as YAML
+/// (`sync.Ks=0`, `agents.0.q0=[0.1, 0.2]`). Sequence items are addressed by 0-based index.
+/// @throws ConfigError on malformed overrides or paths through missing sequence items.
+void apply_override(YAML::Node& root, const std::string& assignment);
+
+}  // namespace tasksync

@@ -1,0 +1,79 @@
+#pragma once
+// The sync metrics of a run, computed online in bounded memory, and summary.json built from them
+// (field names and meanings: DESIGN.md, "Contract the user sees").
+
+#include <nlohmann/json.hpp>
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tasksync/netem/delay_statistics.hpp"
+#include "tasksync/runtime/scenario.hpp"
+
+namespace tasksync {
+
+/// What the metrics need of one agent at one control step.
+struct AgentSample {
+  VecX x;          ///< end-effector X [m]
+  VecQ q;          ///< joints [rad]
+  double det_jjt;  ///< det(J J^T)
+};
+
+/// Sample counts of one directed link.
+struct LinkCounts {
+  long sent = 0, received = 0, lost = 0, late_dropped = 0, duplicates = 0, invalid = 0;
+};
+
+class RunMetrics {
+ public:
+  /// Threshold on every pair's |X_b - X_a| for sync_settle_time [m].
+  static constexpr double kSettleThreshold = 1e-2;
+
+  explicit RunMetrics(const Scenario& scenario);
+
+  /// Every agent's sample at control time t (in scenario order) with the desired X_d(t).
+  void record_step(double t, std::span<const AgentSample> agents, const VecX& desired);
+  /// The age [s] of the neighbour sample that link `link` delivered at one step.
+  void record_delay(int link, double age) { links_[link].delay.add(age); }
+  LinkCounts& link_counts(int link) { return links_[link].counts; }
+
+  /// Largest |X_b - X_a| over the neighbour pairs at the last recorded step [m].
+  double worst_sync_error() const { return worst_sync_error_; }
+  double last_time() const { return last_t_; }
+
+  /// summary.json without the run-level keys the caller adds (mode, clock, wall_seconds, ...).
+  nlohmann::json summary() const;
+
+ private:
+  struct AgentTrack {
+    int id = 0;
+    double tracking_final = 0, tracking_max_after_10 = -1, tracking_sq_after_5 = 0;
+    long count_after_5 = 0;
+    double det_initial = 0, det_final = 0;
+    VecQ q_final;
+    bool started = false;
+  };
+  struct PairTrack {
+    int a = 0, b = 0;  ///< agent indices
+    double sq_sum = 0, sq_sum_after_5 = 0, max_after_10 = -1;
+    long count = 0, count_after_5 = 0;
+  };
+  struct LinkTrack {
+    int from = 0, to = 0;
+    double configured_mean = 0;
+    netem::DelayStatistics delay;
+    LinkCounts counts;
+  };
+
+  const Scenario& scenario_;
+  std::vector<AgentTrack> agents_;
+  std::vector<PairTrack> pairs_;
+  std::vector<LinkTrack> links_;
+  double worst_sync_error_ = 0;
+  double last_t_ = 0;
+  bool settled_ = false;
+  double settle_candidate_ = 0;
+};
+
+}  // namespace tasksync

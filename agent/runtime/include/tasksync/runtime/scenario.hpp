@@ -1,0 +1,64 @@
+#pragma once
+// A scenario: agents (plants, initial state, gains, sub-tasks), graph with per-link delay models,
+// sync law, trajectory and timing. Loaded from YAML, validated whole at load (STYLE 4).
+// Every key, unit and default is listed in docs/scenarios.md.
+
+#include <string>
+#include <vector>
+
+#include "tasksync/control/graph.hpp"
+#include "tasksync/control/sync_law.hpp"
+#include "tasksync/control/task_space_controller.hpp"
+#include "tasksync/netem/delay_model.hpp"
+#include "tasksync/plant/planar_arm.hpp"
+
+namespace tasksync {
+
+struct AgentSpec {
+  int id = 0;                      ///< user-facing id (the paper's agent number)
+  std::vector<PlanarLink> links;   ///< planar arm description
+  double gravity = 9.8;            ///< [m/s^2]
+  VecQ q0, qdot0;                  ///< initial joints [rad], rates [rad/s]
+  ControllerGains gains;
+  VecP theta_hat0;                 ///< Theta_hat(0)
+};
+
+struct LinkSpec {
+  int from = 0;  ///< sender, 0-based agent index
+  int to = 0;    ///< receiver, 0-based agent index
+  netem::DelayModel delay;
+  double d = 1.0;  ///< d_ji of eq. 24-25
+};
+
+struct Scenario {
+  std::string file;
+  std::string name;
+  std::string description;
+  double duration = 0.0;   ///< [s]
+  double dt = 0.001;       ///< control step [s]
+  int substeps = 1;        ///< RK4 steps per control step
+  SinusoidTrajectory trajectory;
+  std::vector<AgentSpec> agents;
+  std::vector<LinkSpec> links;
+  SyncLaw law = SyncLaw::kNone;
+  double ks = 0.0;
+  double sample_period = 0.01;  ///< timeseries.csv row spacing [s]
+  std::vector<std::string> warnings;  ///< accepted but questionable choices (printed by `check`)
+
+  /// Control steps after t = 0: t_k = k dt for k = 0..steps().
+  long steps() const;
+  /// Control steps between timeseries rows.
+  long sample_every() const;
+  CommunicationGraph graph() const;
+  /// The agents' ids in scenario order.
+  std::vector<int> agent_ids() const;
+};
+
+/// "none", "eq17" or "eq25".
+std::string to_string(SyncLaw law);
+
+/// Loads and validates a scenario; `overrides` are `key.path=value` strings applied first.
+/// @throws ConfigError naming the file, the field and what was expected.
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides = {});
+
+}  // namespace tasksync

@@ -1,0 +1,215 @@
+#include "tasksync/runtime/config_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace tasksync {
+
+ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+YAML::Node ConfigNode::load_file(const std::string& file) {
+  try {
+    return YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(file + ": cannot read the file");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
+  }
+}
+
+namespace {
+
+bool is_list_of_identified_maps(const YAML::Node& node) {
+  if (!node.IsSequence()) return false;
+  for (const YAML::Node& item : node) {
+    if (!item.IsMap() || !item["id"]) return false;
+  }
+  return true;
+}
+
+YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
+  if (base.IsMap() && over.IsMap()) {
+    YAML::Node out = YAML::Clone(base);
+    for (const auto& entry : over) {
+      const std::string key = entry.first.as<std::string>();
+      out[key] = out[key] ? merge(out[key], entry.second) : YAML::Clone(entry.second);
+    }
+    return out;
+  }
+  if (is_list_of_identified_maps(base) && is_list_of_identified_maps(over)) {
+    YAML::Node out = YAML::Clone(base);
+    for (const YAML::Node& item : over) {
+      bool found = false;
+      for (std::size_t i = 0; i < out.size() && !found; ++i) {
+        if (out[i]["id"].Scalar() == item["id"].Scalar()) {
+          out[i] = merge(out[i], item);
+          found = true;
+        }
+      }
+      if (!found) out.push_back(YAML::Clone(item));
+    }
+    return out;
+  }
+  return YAML::Clone(over);
+}
+
+}  // namespace
+
+YAML::Node ConfigNode::load_with_extends(const std::string& file) {
+  YAML::Node node = load_file(file);
+  std::vector<std::string> chain{file};
+  while (node.IsMap() && node["extends"]) {
+    const YAML::Node extends = node["extends"];
+    if (!extends.IsScalar()) throw ConfigError(chain.back() + ": extends: expected a file name");
+    const std::string base_file =
+        (std::filesystem::path(chain.back()).parent_path() / extends.Scalar()).string();
+    if (chain.size() > 16) throw ConfigError(file + ": extends: chain longer than 16 files (a cycle?)");
+    node.remove("extends");
+    node = merge(load_file(base_file), node);
+    chain.push_back(base_file);
+  }
+  return node;
+}
+
+void ConfigNode::fail(const std::string& expected) const {
+  throw ConfigError(file_ + ": " + (path_.empty() ? "(top level)" : path_) + ": " + expected);
+}
+
+bool ConfigNode::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+
+std::optional<ConfigNode> ConfigNode::find(const std::string& key) const {
+  if (!node_.IsMap()) fail("expected a mapping of keys to values");
+  const YAML::Node child = node_[key];
+  if (!child || child.IsNull()) return std::nullopt;
+  return ConfigNode(child, file_, path_.empty() ? key : path_ + "." + key);
+}
+
+ConfigNode ConfigNode::operator[](const std::string& key) const {
+  auto child = find(key);
+  if (!child) fail("missing required key '" + key + "'");
+  return *child;
+}
+
+std::vector<ConfigNode> ConfigNode::items() const {
+  if (!node_.IsSequence()) fail("expected a list");
+  std::vector<ConfigNode> out;
+  for (size_t i = 0; i < node_.size(); ++i) {
+    out.emplace_back(node_[i], file_, path_ + "[" + std::to_string(i) + "]");
+  }
+  return out;
+}
+
+double ConfigNode::number() const {
+  double value = 0.0;
+  if (!node_.IsScalar() || !YAML::convert<double>::decode(node_, value) || !std::isfinite(value)) {
+    fail("expected a finite number, got '" + (node_.IsScalar() ? node_.Scalar() : std::string("a ") +
+         (node_.IsSequence() ? "list" : "mapping")) + "'");
+  }
+  return value;
+}
+
+double ConfigNode::positive_number() const {
+  const double value = number();
+  if (!(value > 0.0)) fail("expected a positive number, got " + node_.Scalar());
+  return value;
+}
+
+int ConfigNode::integer() const {
+  int value = 0;
+  if (!node_.IsScalar() || !YAML::convert<int>::decode(node_, value)) {
+    fail("expected an integer, got '" + (node_.IsScalar() ? node_.Scalar() : std::string("non-scalar")) + "'");
+  }
+  return value;
+}
+
+bool ConfigNode::boolean() const {
+  bool value = false;
+  if (!node_.IsScalar() || !YAML::convert<bool>::decode(node_, value)) fail("expected true or false");
+  return value;
+}
+
+std::string ConfigNode::text() const {
+  if (!node_.IsScalar()) fail("expected a text value");
+  return node_.Scalar();
+}
+
+std::vector<double> ConfigNode::numbers(int expected, const std::string& what) const {
+  if (!node_.IsSequence()) fail("expected a list of numbers");
+  if (expected >= 0 && static_cast<int>(node_.size()) != expected) {
+    fail("expected " + std::to_string(expected) + " numbers" + (what.empty() ? "" : " (" + what + ")") +
+         ", got " + std::to_string(node_.size()));
+  }
+  if (expected < 0 && node_.size() == 0) fail("expected a non-empty list of numbers");
+  std::vector<double> out;
+  for (const ConfigNode& item : items()) out.push_back(item.number());
+  return out;
+}
+
+void ConfigNode::expect_keys(std::initializer_list<const char*> allowed) const {
+  if (!node_.IsMap()) fail("expected a mapping of keys to values");
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.as<std::string>();
+    if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
+      std::string list;
+      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+      throw ConfigError(file_ + ": " + (path_.empty() ? "" : path_ + ".") + key +
+                        ": unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
+void apply_override(YAML::Node& root, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set " + assignment + ": expected key.path=value");
+  }
+  const std::string key = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set " + key + ": the value is not valid YAML: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream stream(key);
+  for (std::string part; std::getline(stream, part, '.');) {
+    if (part.empty()) throw ConfigError("--set " + key + ": empty path segment");
+    parts.push_back(part);
+  }
+  // Walk with fresh handles (YAML::Node assignment would alias, not descend).
+  std::vector<YAML::Node> chain{root};
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node at = chain.back();
+    if (at.IsSequence()) {
+      size_t index = 0;
+      try {
+        index = std::stoul(parts[i]);
+      } catch (const std::exception&) {
+        throw ConfigError("--set " + key + ": '" + parts[i] + "' must be a list index");
+      }
+      if (index >= at.size()) throw ConfigError("--set " + key + ": list index " + parts[i] + " out of range");
+      chain.push_back(at[index]);
+    } else {
+      chain.push_back(at[parts[i]]);
+    }
+  }
+  YAML::Node parent = chain.back();
+  if (parent.IsSequence()) {
+    size_t index = 0;
+    try {
+      index = std::stoul(parts.back());
+    } catch (const std::exception&) {
+      throw ConfigError("--set " + key + ": '" + parts.back() + "' must be a list index");
+    }
+    if (index >= parent.size()) throw ConfigError("--set " + key + ": list index out of range");
+    parent[index] = value;
+  } else {
+    parent[parts.back()] = value;
+  }
+}
+
+}  // namespace tasksync

@@ -1,0 +1,120 @@
+#include "tasksync/runtime/run_metrics.hpp"
+
+#include <cmath>
+
+namespace tasksync {
+namespace {
+// Window starts of the contract's "after 5 s" / "after 10 s" metrics, both ends included.
+constexpr double kRmsWindowStart = 5.0;
+constexpr double kMaxWindowStart = 10.0;
+constexpr double kTimeEpsilon = 1e-9;
+
+/// JSON number, or null for "no data" (negative sentinel or NaN).
+nlohmann::json number_or_null(double value) {
+  return std::isfinite(value) && value >= 0.0 ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+nlohmann::json rms_or_null(double sq_sum, long count) {
+  return count > 0 ? nlohmann::json(std::sqrt(sq_sum / count)) : nlohmann::json(nullptr);
+}
+}  // namespace
+
+RunMetrics::RunMetrics(const Scenario& scenario) : scenario_(scenario) {
+  agents_.resize(scenario.agents.size());
+  for (size_t i = 0; i < agents_.size(); ++i) agents_[i].id = scenario.agents[i].id;
+  for (const auto& [a, b] : scenario.graph().neighbour_pairs()) {
+    pairs_.emplace_back();
+    pairs_.back().a = a;
+    pairs_.back().b = b;
+  }
+  links_.resize(scenario.links.size());
+  for (size_t l = 0; l < links_.size(); ++l) {
+    links_[l].from = scenario.links[l].from;
+    links_[l].to = scenario.links[l].to;
+    links_[l].configured_mean = scenario.links[l].delay.mean();
+  }
+}
+
+void RunMetrics::record_step(double t, std::span<const AgentSample> agents, const VecX& desired) {
+  const bool after_5 = t >= kRmsWindowStart - kTimeEpsilon;
+  const bool after_10 = t >= kMaxWindowStart - kTimeEpsilon;
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    AgentTrack& track = agents_[i];
+    const double error = (agents[i].x - desired).norm();
+    if (!track.started) {
+      track.det_initial = agents[i].det_jjt;
+      track.started = true;
+    }
+    track.tracking_final = error;
+    track.det_final = agents[i].det_jjt;
+    track.q_final = agents[i].q;
+    if (after_5) {
+      track.tracking_sq_after_5 += error * error;
+      ++track.count_after_5;
+    }
+    if (after_10) track.tracking_max_after_10 = std::max(track.tracking_max_after_10, error);
+  }
+  worst_sync_error_ = 0;
+  for (PairTrack& pair : pairs_) {
+    const double error = (agents[pair.b].x - agents[pair.a].x).norm();
+    worst_sync_error_ = std::max(worst_sync_error_, error);
+    pair.sq_sum += error * error;
+    ++pair.count;
+    if (after_5) {
+      pair.sq_sum_after_5 += error * error;
+      ++pair.count_after_5;
+    }
+    if (after_10) pair.max_after_10 = std::max(pair.max_after_10, error);
+  }
+  if (worst_sync_error_ >= kSettleThreshold) {
+    settled_ = false;
+  } else if (!settled_) {
+    settled_ = true;
+    settle_candidate_ = t;
+  }
+  last_t_ = t;
+}
+
+nlohmann::json RunMetrics::summary() const {
+  nlohmann::json agents = nlohmann::json::object();
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    const AgentTrack& a = agents_[i];
+    agents[std::to_string(a.id)] = {
+        {"dof", scenario_.agents[i].links.size()},
+        {"tracking_error_final", a.tracking_final},
+        {"tracking_error_max_after_10s", number_or_null(a.tracking_max_after_10)},
+        {"tracking_error_rms_after_5s", rms_or_null(a.tracking_sq_after_5, a.count_after_5)},
+        {"q_final", std::vector<double>(a.q_final.data(), a.q_final.data() + a.q_final.size())},
+        {"det_JJt_initial", a.det_initial},
+        {"det_JJt_final", a.det_final},
+    };
+  }
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const PairTrack& p : pairs_) {
+    pairs.push_back({{"a", agents_[p.a].id},
+                     {"b", agents_[p.b].id},
+                     {"sync_error_rms", rms_or_null(p.sq_sum, p.count)},
+                     {"sync_error_rms_after_5s", rms_or_null(p.sq_sum_after_5, p.count_after_5)},
+                     {"sync_error_max_after_10s", number_or_null(p.max_after_10)}});
+  }
+  nlohmann::json links = nlohmann::json::array();
+  for (const LinkTrack& l : links_) {
+    links.push_back({{"from", agents_[l.from].id},
+                     {"to", agents_[l.to].id},
+                     {"delay_configured_mean", l.configured_mean},
+                     {"delay_measured_p50", number_or_null(l.delay.quantile(0.5))},
+                     {"delay_measured_p99", number_or_null(l.delay.quantile(0.99))},
+                     {"delay_measured_max", number_or_null(l.delay.max())},
+                     {"sent", l.counts.sent},
+                     {"received", l.counts.received},
+                     {"lost", l.counts.lost},
+                     {"late_dropped", l.counts.late_dropped},
+                     {"duplicates", l.counts.duplicates},
+                     {"invalid", l.counts.invalid}});
+  }
+  return {{"agents", agents},
+          {"pairs", pairs},
+          {"links", links},
+          {"sync_settle_time", settled_ ? nlohmann::json(settle_candidate_) : nlohmann::json(nullptr)}};
+}
+
+}  // namespace tasksync

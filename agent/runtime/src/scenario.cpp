@@ -1,0 +1,310 @@
+#include "tasksync/runtime/scenario.hpp"
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "tasksync/runtime/config_node.hpp"
+
+namespace tasksync {
+namespace {
+
+/// A diagonal gain: one number for every entry, or a list of exactly `size`.
+template <typename Vec>
+Vec diagonal_gain(const ConfigNode& node, int size, const std::string& what) {
+  Vec out(size);
+  if (node.is_sequence()) {
+    const std::vector<double> values = node.numbers(size, what);
+    for (int i = 0; i < size; ++i) out[i] = values[i];
+  } else {
+    out.setConstant(node.number());
+  }
+  for (int i = 0; i < size; ++i) {
+    if (!(out[i] > 0.0)) node.fail("expected positive gains, got " + std::to_string(out[i]));
+  }
+  return out;
+}
+
+VecQ joint_vector(const ConfigNode& node, int n) {
+  const std::vector<double> values = node.numbers(n, "one per joint");
+  VecQ out(n);
+  for (int i = 0; i < n; ++i) out[i] = values[i];
+  return out;
+}
+
+/// The agent's own controller key if set, else the scenario-wide one.
+std::optional<ConfigNode> controller_key(const std::optional<ConfigNode>& own,
+                                         const std::optional<ConfigNode>& shared, const char* key) {
+  if (own) {
+    if (auto value = own->find(key)) return value;
+  }
+  if (shared) return shared->find(key);
+  return std::nullopt;
+}
+
+Subtask parse_subtask(const ConfigNode& node, int n) {
+  node.expect_keys({"type", "gain", "joints", "targets"});
+  Subtask subtask;
+  const std::string type = node["type"].text();
+  if (type == "none") return subtask;
+  subtask.gain = node["gain"].positive_number();
+  if (type == "manipulability") {
+    subtask.kind = Subtask::Kind::kManipulability;
+  } else if (type == "joint_centering") {
+    subtask.kind = Subtask::Kind::kJointCentering;
+    const ConfigNode joints = node["joints"];
+    for (const ConfigNode& j : joints.items()) {
+      const int joint = j.integer();
+      if (joint < 1 || joint > n) j.fail("expected a joint number from 1 to " + std::to_string(n));
+      subtask.joints.push_back(joint - 1);
+    }
+    const std::vector<double> targets =
+        node["targets"].numbers(static_cast<int>(subtask.joints.size()), "one per listed joint");
+    subtask.targets = targets;
+  } else {
+    node["type"].fail("expected none, joint_centering or manipulability, got '" + type + "'");
+  }
+  return subtask;
+}
+
+AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& shared_controller,
+                      int task_dim) {
+  node.expect_keys({"id", "plant", "q0", "qdot0", "subtask", "controller"});
+  AgentSpec agent;
+  agent.id = node["id"].integer();
+  if (agent.id < 1) node["id"].fail("expected a positive integer");
+
+  const ConfigNode plant = node["plant"];
+  plant.expect_keys({"type", "gravity", "links"});
+  if (plant["type"].text() != "planar_arm") plant["type"].fail("expected planar_arm");
+  if (auto g = plant.find("gravity")) agent.gravity = g->number();
+  for (const ConfigNode& link : plant["links"].items()) {
+    link.expect_keys({"length", "mass", "inertia"});
+    agent.links.push_back({link["length"].positive_number(), link["mass"].positive_number(),
+                           link["inertia"].positive_number()});
+  }
+  if (agent.links.empty() || agent.links.size() > static_cast<size_t>(kMaxDof)) {
+    plant["links"].fail("expected 1 to " + std::to_string(kMaxDof) + " links");
+  }
+  const PlanarArmModel model(agent.links, agent.gravity);
+  const PlanarArmRegressor regressor(model.dof(), model.gravity());
+  const int n = model.dof(), p = regressor.parameter_count();
+  if (model.task_dim() != task_dim) {
+    node.fail("task space has dimension " + std::to_string(model.task_dim()) +
+              " but the trajectory has " + std::to_string(task_dim));
+  }
+  if (n < task_dim) plant["links"].fail("expected at least as many joints as task dimensions");
+
+  agent.q0 = joint_vector(node["q0"], n);
+  agent.qdot0 = node.has("qdot0") ? joint_vector(node["qdot0"], n) : VecQ::Zero(n);
+
+  const std::optional<ConfigNode> own = node.find("controller");
+  if (own) own->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
+  auto required = [&](const char* key) {
+    auto value = controller_key(own, shared_controller, key);
+    if (!value) node.fail(std::string("missing controller key '") + key + "' (here or in controller)");
+    return *value;
+  };
+  agent.gains.kt = diagonal_gain<VecQ>(required("Kt"), n, "one per joint");
+  agent.gains.lambda = diagonal_gain<VecX>(required("Lambda"), task_dim, "one per task axis");
+  agent.gains.kj = diagonal_gain<VecX>(required("KJ"), task_dim, "one per task axis");
+
+  const ConfigNode gamma = required("gamma_inv");
+  if (gamma.is_map()) {
+    gamma.expect_keys({"inertial", "gravity"});
+    const double inertial = gamma["inertial"].positive_number();
+    const double gravity = gamma["gravity"].positive_number();
+    agent.gains.gamma_inv.resize(p);
+    for (int k = 0; k < p; ++k) {
+      agent.gains.gamma_inv[k] =
+          regressor.parameter_kind(k) == ParameterKind::kInertial ? inertial : gravity;
+    }
+  } else {
+    agent.gains.gamma_inv = diagonal_gain<VecP>(gamma, p, "one per entry of Theta");
+  }
+
+  const VecP theta_true = PlanarArmRegressor::true_parameters(model);
+  const auto theta_list = controller_key(own, shared_controller, "theta_hat0");
+  const auto theta_scale = controller_key(own, shared_controller, "theta_hat0_scale");
+  if (theta_list && theta_scale) {
+    theta_list->fail("set theta_hat0 or theta_hat0_scale, not both");
+  } else if (theta_list) {
+    const std::vector<double> values = theta_list->numbers(p, "one per entry of Theta");
+    agent.theta_hat0 = Eigen::Map<const Eigen::VectorXd>(values.data(), p);
+  } else if (theta_scale) {
+    agent.theta_hat0 = theta_scale->number() * theta_true;
+  } else {
+    node.fail("missing controller key 'theta_hat0' or 'theta_hat0_scale'");
+  }
+
+  agent.gains.subtask = node.has("subtask") ? parse_subtask(node["subtask"], n) : Subtask{};
+  if (agent.gains.subtask.kind != Subtask::Kind::kNone && n == task_dim) {
+    node["subtask"].fail("a sub-task needs a redundant arm (more joints than task dimensions)");
+  }
+  const MatXQ j = model.jacobian(agent.q0);
+  if (!((j * j.transpose()).determinant() > kMinDetJJt)) {
+    node["q0"].fail("the arm is singular at q0 (det(J J^T) ~ 0): the task-space law is undefined there");
+  }
+  return agent;
+}
+
+netem::DelayModel parse_delay(const ConfigNode& node) {
+  node.expect_keys({"offset", "terms"});
+  const double offset = node.has("offset") ? node["offset"].number() : 0.0;
+  std::vector<netem::SinusoidTerm> terms;
+  if (auto list = node.find("terms")) {
+    for (const ConfigNode& t : list->items()) {
+      t.expect_keys({"amplitude", "omega", "phase"});
+      terms.push_back({t["amplitude"].number(), t["omega"].number(),
+                       t.has("phase") ? t["phase"].number() : 0.0});
+    }
+  }
+  try {
+    return netem::DelayModel(offset, std::move(terms));
+  } catch (const std::invalid_argument& e) {
+    node.fail(e.what());
+  }
+}
+
+}  // namespace
+
+std::string to_string(SyncLaw law) {
+  switch (law) {
+    case SyncLaw::kNone: return "none";
+    case SyncLaw::kOutput: return "eq17";
+    case SyncLaw::kDelayCompensated: return "eq25";
+  }
+  return "?";
+}
+
+long Scenario::steps() const { return std::lround(duration / dt); }
+long Scenario::sample_every() const { return std::max(1L, std::lround(sample_period / dt)); }
+
+std::vector<int> Scenario::agent_ids() const {
+  std::vector<int> ids;
+  for (const AgentSpec& a : agents) ids.push_back(a.id);
+  return ids;
+}
+
+CommunicationGraph Scenario::graph() const {
+  std::vector<DirectedLink> directed;
+  for (const LinkSpec& l : links) directed.push_back({l.from, l.to});
+  return CommunicationGraph(agent_ids(), std::move(directed));
+}
+
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides) {
+  YAML::Node root_yaml = ConfigNode::load_with_extends(file);
+  for (const std::string& assignment : overrides) apply_override(root_yaml, assignment);
+  const ConfigNode root(root_yaml, file, "");
+  root.expect_keys({"name", "description", "duration", "dt", "integrator", "trajectory",
+                    "controller", "sync", "agents", "links", "output"});
+
+  Scenario s;
+  s.file = file;
+  s.name = root["name"].text();
+  if (auto d = root.find("description")) s.description = d->text();
+  s.duration = root["duration"].positive_number();
+  if (auto dt = root.find("dt")) s.dt = dt->positive_number();
+  if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
+    root["duration"].fail("expected a whole number of control steps dt");
+  }
+  if (auto integrator = root.find("integrator")) {
+    integrator->expect_keys({"substeps"});
+    s.substeps = (*integrator)["substeps"].integer();
+    if (s.substeps < 1) (*integrator)["substeps"].fail("expected an integer >= 1");
+  }
+  if (auto output = root.find("output")) {
+    output->expect_keys({"sample_period"});
+    s.sample_period = (*output)["sample_period"].positive_number();
+    if (s.sample_period < s.dt) (*output)["sample_period"].fail("expected at least dt");
+  }
+
+  const ConfigNode traj = root["trajectory"];
+  traj.expect_keys({"offset", "amplitude", "omega", "phase"});
+  const std::vector<double> offset = traj["offset"].numbers();
+  const int m = static_cast<int>(offset.size());
+  if (m > kMaxTaskDim) traj["offset"].fail("expected at most " + std::to_string(kMaxTaskDim) + " axes");
+  auto axis_vector = [&](const char* key, double fallback) {
+    const std::vector<double> v = traj.has(key) ? traj[key].numbers(m, "one per axis of offset")
+                                                : std::vector<double>(m, fallback);
+    return VecX(Eigen::Map<const Eigen::VectorXd>(v.data(), m));
+  };
+  s.trajectory = {axis_vector("offset", 0.0), axis_vector("amplitude", 0.0),
+                  axis_vector("omega", 0.0), axis_vector("phase", 0.0)};
+
+  const ConfigNode sync = root["sync"];
+  sync.expect_keys({"law", "Ks", "d"});
+  const std::string law = sync["law"].text();
+  if (law == "none") s.law = SyncLaw::kNone;
+  else if (law == "eq17") s.law = SyncLaw::kOutput;
+  else if (law == "eq25") s.law = SyncLaw::kDelayCompensated;
+  else sync["law"].fail("expected none, eq17 or eq25, got '" + law + "'");
+  if (s.law != SyncLaw::kNone) {
+    s.ks = sync["Ks"].number();
+    if (s.ks < 0.0) sync["Ks"].fail("expected Ks >= 0");
+  }
+  const double default_d = sync.has("d") ? sync["d"].positive_number() : 1.0;
+
+  const std::optional<ConfigNode> shared_controller = root.find("controller");
+  if (shared_controller) {
+    shared_controller->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
+  }
+  std::map<int, int> index_of_id;
+  for (const ConfigNode& a : root["agents"].items()) {
+    s.agents.push_back(parse_agent(a, shared_controller, m));
+    if (!index_of_id.emplace(s.agents.back().id, static_cast<int>(s.agents.size()) - 1).second) {
+      a["id"].fail("agent id " + std::to_string(s.agents.back().id) + " is used twice");
+    }
+  }
+  if (s.agents.empty()) root["agents"].fail("expected at least one agent");
+
+  if (auto links = root.find("links")) {
+    std::set<std::pair<int, int>> seen;
+    for (const ConfigNode& l : links->items()) {
+      l.expect_keys({"between", "from", "to", "delay", "d"});
+      auto agent_index = [&](const ConfigNode& id_node) {
+        const auto it = index_of_id.find(id_node.integer());
+        if (it == index_of_id.end()) id_node.fail("no agent has id " + id_node.text());
+        return it->second;
+      };
+      std::vector<std::pair<int, int>> directions;
+      if (l.has("between")) {
+        if (l.has("from") || l.has("to")) l.fail("set between or from/to, not both");
+        const std::vector<ConfigNode> ends = l["between"].items();
+        if (ends.size() != 2) l["between"].fail("expected two agent ids");
+        const int a = agent_index(ends[0]), b = agent_index(ends[1]);
+        directions = {{a, b}, {b, a}};
+      } else {
+        directions = {{agent_index(l["from"]), agent_index(l["to"])}};
+      }
+      const netem::DelayModel delay = l.has("delay") ? parse_delay(l["delay"]) : netem::DelayModel();
+      const double d = l.has("d") ? l["d"].positive_number() : default_d;
+      for (const auto& [from, to] : directions) {
+        const std::string name = "link " + std::to_string(s.agents[from].id) + "->" +
+                                 std::to_string(s.agents[to].id);
+        if (from == to) l.fail(name + " is a self-loop");
+        if (!seen.insert({from, to}).second) l.fail(name + " is listed twice");
+        // eq. (22): the theorems need dT/dt < 1; eq. (24): d_ji^2 <= 1 - max dT/dt.
+        const double rate = delay.rate_bound();
+        if (s.law == SyncLaw::kDelayCompensated && d * d > 1.0 - rate + 1e-12) {
+          l.fail(name + ": d = " + std::to_string(d) + " violates eq. 24 (d^2 <= 1 - max dT/dt = " +
+                 std::to_string(1.0 - rate) + ")");
+        }
+        if (rate >= 1.0) {
+          s.warnings.push_back(name + ": max dT/dt = " + std::to_string(rate) +
+                               " >= 1 violates eq. 22; the paper's guarantees do not hold");
+        }
+        s.links.push_back({from, to, delay, d});
+      }
+    }
+  }
+
+  const CommunicationGraph graph = s.graph();
+  if (auto why = graph.balance_violation()) root["links"].fail("the graph is not balanced: " + *why);
+  if (auto why = graph.connectivity_violation()) {
+    root["links"].fail("the graph is not strongly connected: " + *why);
+  }
+  return s;
+}
+
+}  // namespace tasksync

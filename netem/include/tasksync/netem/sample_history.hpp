@@ -1,0 +1,71 @@
+#pragma once
+// Bounded history of one sender's samples, read back at a past time by linear interpolation.
+
+#include <algorithm>
+#include <cassert>
+#include <cstddef>
+#include <stdexcept>
+#include <vector>
+
+namespace tasksync::netem {
+
+/// Ring buffer of (send time, value) in increasing send time. `Value` needs `a + (b - a) * w`.
+/// Memory is fixed at construction: the oldest sample is overwritten when full.
+template <typename Value>
+class SampleHistory {
+ public:
+  /// @param capacity samples kept; must cover the longest delay divided by the send period, + 2.
+  explicit SampleHistory(std::size_t capacity) : times_(capacity), values_(capacity) {
+    if (capacity < 2) throw std::invalid_argument("sample history: capacity must be >= 2");
+  }
+
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+
+  /// Appends a sample; send times must not decrease (asserted).
+  void push(double send_time, const Value& value) {
+    assert(empty() || send_time >= time(size_ - 1));
+    const std::size_t slot = (head_ + size_) % times_.size();
+    times_[slot] = send_time;
+    values_[slot] = value;
+    if (size_ < times_.size()) {
+      ++size_;
+    } else {
+      head_ = (head_ + 1) % times_.size();
+    }
+  }
+
+  /// Value at time t: linear interpolation between the two samples around t, the oldest sample
+  /// before it (the paper's r_j(0) for t < 0) and the newest after it. Must not be empty.
+  /// @param clamped set to true when t lies outside the kept range (optional).
+  Value at(double t, bool* clamped = nullptr) const {
+    assert(!empty());
+    const bool before = t < time(0);
+    const bool after = t > time(size_ - 1);
+    if (clamped) *clamped = before || after;
+    if (before) return value(0);
+    if (after) return value(size_ - 1);
+    // First index whose time is >= t, found by binary search over the logical order.
+    std::size_t lo = 0, hi = size_ - 1;
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (time(mid) < t) lo = mid + 1; else hi = mid;
+    }
+    if (lo == 0 || time(lo) == t) return value(lo);
+    const double t0 = time(lo - 1), t1 = time(lo);
+    const double w = (t - t0) / (t1 - t0);
+    return value(lo - 1) + (value(lo) - value(lo - 1)) * w;
+  }
+
+  /// Send time of the i-th oldest kept sample.
+  double time(std::size_t i) const { return times_[(head_ + i) % times_.size()]; }
+  const Value& value(std::size_t i) const { return values_[(head_ + i) % values_.size()]; }
+
+ private:
+  std::vector<double> times_;
+  std::vector<Value> values_;
+  std::size_t head_ = 0;
+  std::size_t size_ = 0;
+};
+
+}  // namespace tasksync::netem

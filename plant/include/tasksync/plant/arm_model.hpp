@@ -1,0 +1,41 @@
+#pragma once
+// The constant description of a manipulator (STYLE 1): kinematics and ground-truth dynamics as
+// pure functions of explicit state. Nothing here knows of controllers, clocks or networks.
+
+#include "tasksync/plant/types.hpp"
+
+namespace tasksync {
+
+/// A rigid serial manipulator with revolute joints, M(q) q'' + C(q, q') q' + g(q) = u (paper eq. 1),
+/// with end-effector position X = h(q) in an m-dimensional task space (eq. 4).
+class ArmModel {
+ public:
+  virtual ~ArmModel() = default;
+
+  /// Number of joints n.
+  virtual int dof() const = 0;
+  /// Task-space dimension m.
+  virtual int task_dim() const = 0;
+
+  /// X = h(q) [m], size m; @param q joint angles [rad], size n.
+  virtual VecX forward_kinematics(const VecQ& q) const = 0;
+  /// J(q) = dh/dq, m x n [m/rad].
+  virtual MatXQ jacobian(const VecQ& q) const = 0;
+  /// dJ/dt along the joint rates qdot [rad/s], m x n.
+  virtual MatXQ jacobian_derivative(const VecQ& q, const VecQ& qdot) const = 0;
+
+  /// Manipulability w(q) = det(J J^T), its gradient dw/dq (size n) and the gradient's rate of
+  /// change d/dt (dw/dq) = (d^2 w / dq^2) qdot (size n), for the manipulability sub-task.
+  virtual double manipulability(const VecQ& q, const VecQ& qdot, VecQ& gradient,
+                                VecQ& gradient_rate) const = 0;
+
+  /// Ground-truth joint-space inertia M(q), n x n [kg m^2].
+  virtual MatQQ mass_matrix(const VecQ& q) const = 0;
+  /// Ground-truth C(q, qdot) qdot + g(q), size n [N m].
+  virtual VecQ bias_torque(const VecQ& q, const VecQ& qdot) const = 0;
+
+  /// Joint accelerations [rad/s^2] under torque u [N m]: M^-1 (u - C q' - g).
+  VecQ forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) const;
+};
+
+}  // namespace tasksync

@@ -1,0 +1,189 @@
+#include "tasksync/plant/planar_arm.hpp"
+
+#include <Eigen/Cholesky>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tasksync {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+using Vec2Array = std::array<Vec2, kMaxDof>;
+
+/// Rotation by +90 degrees: d/dphi (cos phi, sin phi) = perp(cos phi, sin phi).
+Vec2 perp(const Vec2& v) { return {-v.y(), v.x()}; }
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Unit vectors e_a = (cos phi_a, sin phi_a) of every link's absolute angle phi = cumsum(q).
+Vec2Array link_directions(const VecQ& q) {
+  Vec2Array e;
+  double phi = 0.0;
+  for (int a = 0; a < q.size(); ++a) {
+    phi += q[a];
+    e[a] = {std::cos(phi), std::sin(phi)};
+  }
+  return e;
+}
+
+/// Absolute link rates phi'_a = sum_{c <= a} qdot_c.
+VecQ link_rates(const VecQ& qdot) {
+  VecQ phi_dot(qdot.size());
+  double sum = 0.0;
+  for (int a = 0; a < qdot.size(); ++a) phi_dot[a] = (sum += qdot[a]);
+  return phi_dot;
+}
+
+/// K_b = sum_{a >= b} w_a l_a e_a: the vector from joint b to the tip (w = 1), or its weighted
+/// counterpart (w = phi'), for every joint b.
+Vec2Array tip_vectors(const std::vector<PlanarLink>& links, const Vec2Array& e, const VecQ* weight) {
+  const int n = static_cast<int>(links.size());
+  Vec2Array k;
+  Vec2 sum = Vec2::Zero();
+  for (int b = n - 1; b >= 0; --b) {
+    sum += (weight ? (*weight)[b] : 1.0) * links[b].length * e[b];
+    k[b] = sum;
+  }
+  return k;
+}
+
+void check_size(const VecQ& v, int n, const char* name) {
+  if (v.size() != n) {
+    throw std::invalid_argument(std::string(name) + ": expected " + std::to_string(n) +
+                                " entries, got " + std::to_string(v.size()));
+  }
+}
+
+}  // namespace
+
+VecQ ArmModel::forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) const {
+  const MatQQ m = mass_matrix(q);
+  return m.llt().solve(u - bias_torque(q, qdot));
+}
+
+PlanarArmModel::PlanarArmModel(std::vector<PlanarLink> links, double gravity)
+    : links_(std::move(links)), gravity_(gravity) {
+  if (links_.empty() || links_.size() > static_cast<size_t>(kMaxDof)) {
+    throw std::invalid_argument("planar arm: expected 1 to " + std::to_string(kMaxDof) +
+                                " links, got " + std::to_string(links_.size()));
+  }
+  for (size_t j = 0; j < links_.size(); ++j) {
+    const PlanarLink& l = links_[j];
+    for (double value : {l.length, l.mass, l.inertia}) {
+      if (!(value > 0.0) || !std::isfinite(value)) {
+        throw std::invalid_argument("planar arm: link " + std::to_string(j + 1) +
+                                    ": length, mass and inertia must be positive and finite");
+      }
+    }
+  }
+  if (!std::isfinite(gravity_)) throw std::invalid_argument("planar arm: gravity must be finite");
+}
+
+VecX PlanarArmModel::forward_kinematics(const VecQ& q) const {
+  check_size(q, dof(), "q");
+  return tip_vectors(links_, link_directions(q), nullptr)[0];
+}
+
+MatXQ PlanarArmModel::jacobian(const VecQ& q) const {
+  check_size(q, dof(), "q");
+  const Vec2Array k = tip_vectors(links_, link_directions(q), nullptr);
+  MatXQ j(2, dof());
+  for (int c = 0; c < dof(); ++c) j.col(c) = perp(k[c]);  // column c: perp(tip - joint_c)
+  return j;
+}
+
+MatXQ PlanarArmModel::jacobian_derivative(const VecQ& q, const VecQ& qdot) const {
+  check_size(q, dof(), "q");
+  check_size(qdot, dof(), "qdot");
+  const VecQ phi_dot = link_rates(qdot);
+  const Vec2Array kd = tip_vectors(links_, link_directions(q), &phi_dot);
+  MatXQ jd(2, dof());
+  for (int c = 0; c < dof(); ++c) jd.col(c) = -kd[c];  // d/dt perp(K_c) = perp(perp(Kd_c))
+  return jd;
+}
+
+// Cauchy-Binet: det(J J^T) = sum_{i<j} mu_ij^2 with mu_ij = det[J_i J_j] = K_i x K_j, where
+// dK_b/dq_c = perp(K_max(b,c)) and dK_b/dt = perp(Kd_b).
+double PlanarArmModel::manipulability(const VecQ& q, const VecQ& qdot, VecQ& gradient,
+                                      VecQ& gradient_rate) const {
+  check_size(q, dof(), "q");
+  check_size(qdot, dof(), "qdot");
+  const int n = dof();
+  const Vec2Array e = link_directions(q);
+  const VecQ phi_dot = link_rates(qdot);
+  const Vec2Array k = tip_vectors(links_, e, nullptr);
+  const Vec2Array kd = tip_vectors(links_, e, &phi_dot);
+  gradient.setZero(n);
+  gradient_rate.setZero(n);
+  double w = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double mu = cross(k[i], k[j]);
+      const double mu_dot = -kd[i].dot(k[j]) + k[i].dot(kd[j]);
+      w += mu * mu;
+      for (int c = 0; c < n; ++c) {
+        const int ic = std::max(i, c);
+        const int jc = std::max(j, c);
+        const double dmu = -k[ic].dot(k[j]) + k[i].dot(k[jc]);
+        const double dmu_dot = -(perp(kd[ic]).dot(k[j]) + k[ic].dot(perp(kd[j]))) +
+                               (perp(kd[i]).dot(k[jc]) + k[i].dot(perp(kd[jc])));
+        gradient[c] += 2.0 * mu * dmu;
+        gradient_rate[c] += 2.0 * (mu_dot * dmu + mu * dmu_dot);
+      }
+    }
+  }
+  return w;
+}
+
+namespace {
+/// P_{k,c} = sum_{c <= a < k} l_a e_a + lc_k e_k: centre of mass of link k seen from joint c
+/// (c <= k), so that the centre-of-mass Jacobian column is perp(P_{k,c}).
+Vec2 com_from_joint(const std::vector<PlanarLink>& links, const Vec2Array& e, int k, int c) {
+  Vec2 p = 0.5 * links[k].length * e[k];
+  for (int a = c; a < k; ++a) p += links[a].length * e[a];
+  return p;
+}
+}  // namespace
+
+MatQQ PlanarArmModel::mass_matrix(const VecQ& q) const {
+  check_size(q, dof(), "q");
+  const int n = dof();
+  const Vec2Array e = link_directions(q);
+  MatQQ m = MatQQ::Zero(n, n);
+  for (int k = 0; k < n; ++k) {
+    // Link k moves with joints 0..k; its angular-velocity Jacobian is ones on those joints.
+    for (int c = 0; c <= k; ++c) {
+      const Vec2 pc = com_from_joint(links_, e, k, c);
+      for (int d = 0; d <= c; ++d) {
+        const double value =
+            links_[k].mass * pc.dot(com_from_joint(links_, e, k, d)) + links_[k].inertia;
+        m(c, d) += value;
+        if (d != c) m(d, c) += value;
+      }
+    }
+  }
+  return m;
+}
+
+VecQ PlanarArmModel::bias_torque(const VecQ& q, const VecQ& qdot) const {
+  check_size(q, dof(), "q");
+  check_size(qdot, dof(), "qdot");
+  const int n = dof();
+  const Vec2Array e = link_directions(q);
+  const VecQ phi_dot = link_rates(qdot);
+  VecQ tau = VecQ::Zero(n);
+  for (int k = 0; k < n; ++k) {
+    // Acceleration of link k's centre of mass at q'' = 0 (centripetal terms only).
+    Vec2 bias_acc = -0.5 * links_[k].length * phi_dot[k] * phi_dot[k] * e[k];
+    for (int a = 0; a < k; ++a) bias_acc -= links_[a].length * phi_dot[a] * phi_dot[a] * e[a];
+    const Vec2 weight_and_inertial = links_[k].mass * (bias_acc + Vec2(0.0, gravity_));
+    for (int c = 0; c <= k; ++c) {
+      tau[c] += perp(com_from_joint(links_, e, k, c)).dot(weight_and_inertial);
+    }
+  }
+  return tau;
+}
+
+}  // namespace tasksync
