@@ -1,0 +1,33 @@
+include(GoogleTest)
+
+# One GoogleTest executable per source folder, mirroring the source tree.
+function(tasksync_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE tasksync::runtime GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    TASKSYNC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios"
+    TASKSYNC_BIN="$<TARGET_FILE:tasksync>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+tasksync_test(plant_tests
+  plant/planar_arm_test.cpp
+  plant/arm_plant_test.cpp)
+tasksync_test(netem_tests
+  netem/delay_model_test.cpp
+  netem/sample_history_test.cpp
+  netem/delay_statistics_test.cpp)
+tasksync_test(control_tests
+  control/regressor_test.cpp
+  control/task_space_controller_test.cpp
+  control/sync_law_test.cpp
+  control/graph_test.cpp)
+tasksync_test(runtime_tests
+  runtime/scenario_test.cpp
+  runtime/simulator_test.cpp
+  runtime/paper_claims_test.cpp
+  runtime/cli_test.cpp)
+add_dependencies(runtime_tests tasksync)
+
+add_subdirectory(bench)

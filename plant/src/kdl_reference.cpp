@@ -8,8 +8,8 @@ namespace tasksync {
 KDL::Chain make_kdl_chain(const PlanarArmModel& model) {
   KDL::Chain chain;
   for (const PlanarLink& link : model.links()) {
-    // Inertia is given in the segment frame at the joint, about the centre of mass.
-    const KDL::RigidBodyInertia inertia(link.mass, KDL::Vector(0.5 * link.length, 0.0, 0.0),
+    // KDL expresses a segment's inertia in its tip frame: the centre of mass sits l/2 back.
+    const KDL::RigidBodyInertia inertia(link.mass, KDL::Vector(-0.5 * link.length, 0.0, 0.0),
                                         KDL::RotationalInertia(0.0, 0.0, link.inertia, 0, 0, 0));
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
                                   KDL::Frame(KDL::Vector(link.length, 0.0, 0.0)), inertia));

@@ -1,0 +1,104 @@
+// The claims of the paper's Section V.A, checked on the shipped scenarios (20 s, 1 kHz, sim).
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "run_helpers.hpp"
+#include "tasksync/runtime/simulator.hpp"
+
+namespace tasksync {
+namespace {
+
+class PaperClaims : public ::testing::Test {
+ protected:
+  struct Run {
+    nlohmann::json summary;
+    test::Csv csv;
+  };
+
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    runs_ = new std::map<std::string, Run>;
+    for (const char* name : {"paper-sim-nosync", "paper-sim-sync", "paper-sim-delay17", "paper-sim-delay25",
+                             "paper-sim-nosubtask"}) {
+      const Scenario s = load_scenario(test::scenario_path(std::string(name) + ".yaml"));
+      const auto out = dir_->path() / name;
+      const SimulationResult result = run_simulation(s, out);
+      ASSERT_TRUE(result.ok) << name << ": " << result.error;
+      (*runs_)[name] = {result.summary, test::read_csv(out / "timeseries.csv")};
+    }
+  }
+  static void TearDownTestSuite() {
+    delete runs_;
+    delete dir_;
+  }
+  static const Run& run(const std::string& name) { return runs_->at(name); }
+
+  /// Agent `id`'s joint `column` (q0, q1, ...) over t in [from, end].
+  static std::vector<double> joint_after(const Run& r, int id, const std::string& column, double from) {
+    std::vector<double> out;
+    const auto& t = r.csv.columns.at("t");
+    const auto& agent = r.csv.columns.at("agent");
+    const auto& q = r.csv.columns.at(column);
+    for (size_t k = 0; k < r.csv.rows(); ++k) {
+      if (agent[k] == id && t[k] >= from - 1e-9) out.push_back(q[k]);
+    }
+    return out;
+  }
+
+ private:
+  static test::TempDir* dir_;
+  static std::map<std::string, Run>* runs_;
+};
+test::TempDir* PaperClaims::dir_ = nullptr;
+std::map<std::string, PaperClaims::Run>* PaperClaims::runs_ = nullptr;
+
+// Theorem 1 / Fig. 2: every agent tracks Xd.
+TEST_F(PaperClaims, TrackingErrorConverges) {
+  for (const char* name : {"paper-sim-nosync", "paper-sim-sync", "paper-sim-delay25"}) {
+    for (const auto& [id, agent] : run(name).summary["agents"].items()) {
+      EXPECT_LT(agent["tracking_error_final"].get<double>(), 5e-3) << name << " agent " << id;
+    }
+  }
+}
+
+// Theorem 1 / Fig. 2(b): with eq. 17 and no delay, every neighbour pair synchronizes.
+TEST_F(PaperClaims, Eq17WithoutDelaySynchronizesEveryPair) {
+  const nlohmann::json& s = run("paper-sim-sync").summary;
+  for (const auto& pair : s["pairs"]) {
+    EXPECT_LT(pair["sync_error_max_after_10s"].get<double>(), 1e-2) << pair.dump();
+    EXPECT_LT(pair["sync_error_rms_after_5s"].get<double>(), 0.2 * pair["sync_error_rms"].get<double>());
+  }
+  EXPECT_FALSE(s["sync_settle_time"].is_null());
+}
+
+// Fig. 3: the sub-task keeps agent 1's first joint near 1 rad; without it the joint wanders off.
+TEST_F(PaperClaims, JointCenteringSubtaskHoldsTheFirstJoint) {
+  for (double q : joint_after(run("paper-sim-sync"), 1, "q0", 15.0)) EXPECT_NEAR(q, 1.0, 0.2);
+  double worst = 0.0;
+  for (double q : joint_after(run("paper-sim-nosubtask"), 1, "q0", 15.0)) worst = std::max(worst, std::abs(q - 1.0));
+  EXPECT_GT(worst, 0.2);
+}
+
+// Fig. 4: the manipulability sub-task leaves agent 4 with a larger det(J J^T).
+TEST_F(PaperClaims, ManipulabilitySubtaskRaisesDetJJt) {
+  const double with = run("paper-sim-sync").summary["agents"]["4"]["det_JJt_final"];
+  const double without = run("paper-sim-nosubtask").summary["agents"]["4"]["det_JJt_final"];
+  EXPECT_GT(with, without);
+}
+
+// Fig. 5-7: under the time-varying delays, eq. 25 synchronizes better than eq. 17 on every pair.
+TEST_F(PaperClaims, Eq25BeatsEq17UnderDelays) {
+  const nlohmann::json& p17 = run("paper-sim-delay17").summary["pairs"];
+  const nlohmann::json& p25 = run("paper-sim-delay25").summary["pairs"];
+  ASSERT_EQ(p17.size(), p25.size());
+  for (size_t k = 0; k < p17.size(); ++k) {
+    ASSERT_EQ(p17[k]["a"], p25[k]["a"]);
+    EXPECT_LT(p25[k]["sync_error_rms_after_5s"].get<double>(), p17[k]["sync_error_rms_after_5s"].get<double>())
+        << "pair " << p17[k]["a"] << "-" << p17[k]["b"];
+  }
+}
+
+}  // namespace
+}  // namespace tasksync

@@ -1,0 +1,89 @@
+#pragma once
+// Helpers for tests that load scenarios, run them and read their outputs back.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace tasksync::test {
+
+inline std::string scenario_path(const std::string& name) {
+  return std::string(TASKSYNC_SCENARIO_DIR) + "/" + name;
+}
+
+/// A fresh directory under the system temp dir, removed at destruction.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "tasksync-test-XXXXXX").string();
+    path_ = mkdtemp(pattern.data());
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  const std::filesystem::path& path() const { return path_; }
+  /// Writes `text` to a file in this directory and returns its path.
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name) << text;
+    return (path_ / name).string();
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline nlohmann::json read_json(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+/// timeseries.csv as columns by header name; empty cells read as NaN.
+struct Csv {
+  std::vector<std::string> header;
+  std::map<std::string, std::vector<double>> columns;
+  size_t rows() const { return columns.empty() ? 0 : columns.begin()->second.size(); }
+};
+
+inline Csv read_csv(const std::filesystem::path& file) {
+  Csv csv;
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream head(line);
+  for (std::string cell; std::getline(head, cell, ',');) csv.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (const std::string& name : csv.header) {
+      if (!std::getline(row, cell, ',')) cell.clear();
+      csv.columns[name].push_back(cell.empty() ? std::nan("") : std::stod(cell));
+    }
+  }
+  return csv;
+}
+
+struct CommandResult {
+  int status;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs the tasksync binary with `args` (shell-quoted by the caller).
+inline CommandResult run_tasksync(const std::string& args) {
+  const std::string command = std::string(TASKSYNC_BIN) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  CommandResult result{-1, ""};
+  if (!pipe) return result;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
+  const int raw = pclose(pipe);
+  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return result;
+}
+
+}  // namespace tasksync::test
