@@ -29,5 +29,7 @@ tasksync_test(runtime_tests
   runtime/paper_claims_test.cpp
   runtime/cli_test.cpp)
 add_dependencies(runtime_tests tasksync)
+# Its own binary: it replaces the global allocator to count allocations.
+tasksync_test(allocation_tests runtime/allocation_test.cpp)
 
 add_subdirectory(bench)
