@@ -3,6 +3,8 @@ add_library(tasksync_runtime
   src/scenario.cpp
   src/agent_core.cpp
   src/run_metrics.cpp
+  src/agent_node.cpp
+  src/run_recorder.cpp
   src/timeseries_writer.cpp
   src/simulator.cpp)
 add_library(tasksync::runtime ALIAS tasksync_runtime)

@@ -8,8 +8,7 @@
 #include <new>
 
 #include "run_helpers.hpp"
-#include "tasksync/netem/sample_history.hpp"
-#include "tasksync/runtime/agent_core.hpp"
+#include "tasksync/runtime/agent_node.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -28,42 +27,29 @@ namespace tasksync {
 namespace {
 
 TEST(Allocation, ControlStepDoesNotAllocate) {
-  const Scenario s = load_scenario(test::scenario_path("paper-sim-delay25.yaml"));
-  std::vector<std::unique_ptr<AgentCore>> agents;
-  std::vector<netem::SampleHistory<VecX>> histories;
-  for (const AgentSpec& spec : s.agents) {
-    agents.push_back(std::make_unique<AgentCore>(spec, 2));
-    histories.emplace_back(2000);
-  }
-  const CommunicationGraph graph = s.graph();
-  std::vector<std::vector<NeighbourOutput>> inputs(agents.size());
-  for (size_t i = 0; i < agents.size(); ++i) {
-    inputs[i].resize(graph.incoming(static_cast<int>(i)).size(), {VecX::Zero(2), 0.25});
-  }
+  const Scenario s = load_scenario(test::scenario_path("paper-sim-delay25.yaml"), {"integrator.substeps=2"});
+  std::vector<std::unique_ptr<AgentNode>> nodes;
+  for (size_t i = 0; i < s.agents.size(); ++i) nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i)));
+  std::vector<OutputSample> outputs(nodes.size());
+  std::vector<StepTelemetry> telemetry(nodes.size());
+  // The step of every agent as `sim` and the agent processes run it: outputs, receive, finish.
   auto step = [&](long k) {
-    const double t = k * s.dt;
-    const TrajectorySample desired = s.trajectory.at(t);
-    for (size_t i = 0; i < agents.size(); ++i) {
-      ASSERT_EQ(agents[i]->compute_output(desired), StepStatus::kOk);
-      histories[i].push(t, agents[i]->state().r);
+    for (size_t i = 0; i < nodes.size(); ++i) ASSERT_EQ(nodes[i]->begin_step(k, outputs[i]), StepStatus::kOk);
+    for (const OutputSample& out : outputs) {
+      for (auto& node : nodes) node->receive(out);
     }
-    for (size_t i = 0; i < agents.size(); ++i) {
-      const auto& incoming = graph.incoming(static_cast<int>(i));
-      for (size_t slot = 0; slot < incoming.size(); ++slot) {
-        const LinkSpec& link = s.links[incoming[slot]];
-        inputs[i][slot].r = histories[link.from].at(t - link.delay.at(t));
-      }
-      agents[i]->compute_torque(s.law, s.ks, inputs[i]);
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      ASSERT_TRUE(nodes[i]->has_inputs_for(k));
+      nodes[i]->finish_step(k, false, telemetry[i]);
     }
-    for (auto& agent : agents) agent->advance(s.dt);
   };
-  step(0);  // first step may size lazily-built buffers
+  step(0);  // the first step may size lazily built buffers
   g_allocations = 0;
   g_counting = true;
   for (long k = 1; k <= 500; ++k) step(k);
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_GT(agents[0]->state().r.norm(), 0.0);
+  EXPECT_GT(telemetry[0].r.norm(), 0.0);
 }
 
 TEST(Allocation, CounterSeesAllocations) {  // the instrument works

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "tasksync/netem/delay_statistics.hpp"
 #include "tasksync/runtime/scenario.hpp"
 
 namespace tasksync {
@@ -25,6 +24,12 @@ struct LinkCounts {
   long sent = 0, received = 0, lost = 0, late_dropped = 0, duplicates = 0, invalid = 0;
 };
 
+/// What the receiver measured on one directed link over the run.
+struct LinkResult {
+  LinkCounts counts;
+  double delay_p50 = -1, delay_p99 = -1, delay_max = -1;  ///< [s]; negative: no sample
+};
+
 class RunMetrics {
  public:
   /// Threshold on every pair's |X_b - X_a| for sync_settle_time [m].
@@ -34,9 +39,8 @@ class RunMetrics {
 
   /// Every agent's sample at control time t (in scenario order) with the desired X_d(t).
   void record_step(double t, std::span<const AgentSample> agents, const VecX& desired);
-  /// The age [s] of the neighbour sample that link `link` delivered at one step.
-  void record_delay(int link, double age) { links_[link].delay.add(age); }
-  LinkCounts& link_counts(int link) { return links_[link].counts; }
+  /// The receiver's account of link `link` (index into Scenario::links).
+  void set_link_result(int link, const LinkResult& result) { links_[link].result = result; }
 
   /// Largest |X_b - X_a| over the neighbour pairs at the last recorded step [m].
   double worst_sync_error() const { return worst_sync_error_; }
@@ -62,8 +66,7 @@ class RunMetrics {
   struct LinkTrack {
     int from = 0, to = 0;
     double configured_mean = 0;
-    netem::DelayStatistics delay;
-    LinkCounts counts;
+    LinkResult result;
   };
 
   const Scenario& scenario_;

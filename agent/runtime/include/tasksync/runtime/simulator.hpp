@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tasksync/runtime/scenario.hpp"
+#include "tasksync/control/task_space_controller.hpp"
 
 namespace tasksync {
 
@@ -23,6 +24,9 @@ struct SimulationResult {
   std::string error;        ///< why the run stopped early, when !ok
   nlohmann::json summary;   ///< as written to summary.json
 };
+
+/// What a failed StepStatus means, for messages.
+const char* describe(StepStatus status);
 
 /// Runs the scenario and writes summary.json and timeseries.csv into out_dir (created if
 /// missing). A run that fails midway (singular arm, divergence) still writes what it has, with

@@ -1,0 +1,88 @@
+#pragma once
+// One agent as the network sees it: its AgentCore plus the receive side of each incoming link
+// (a bounded history of the neighbour's samples, read at t - T_ji(t)) and per-link statistics.
+// The same node runs inside `tasksync sim` (samples handed over in memory) and inside each
+// `tasksync agent` process (samples from DDS), so both compute the same numbers.
+
+#include <vector>
+
+#include "tasksync/netem/delay_statistics.hpp"
+#include "tasksync/netem/sample_history.hpp"
+#include "tasksync/runtime/agent_core.hpp"
+#include "tasksync/runtime/run_metrics.hpp"
+
+namespace tasksync {
+
+/// What an agent publishes every control step (the wire's AgentOutput).
+struct OutputSample {
+  int sender = 0;          ///< agent id
+  long step = 0;           ///< control step index k
+  double send_time = 0.0;  ///< t_k = k dt [s]
+  VecX r;                  ///< r_i(t_k), eq. 7
+  VecX x;                  ///< X_i(t_k) [m], for the metrics
+};
+
+/// Everything the coordinator records of one agent at one control step.
+struct StepTelemetry {
+  int agent = 0;
+  long step = 0;
+  double t = 0.0;
+  StepStatus status = StepStatus::kOk;
+  VecX x, xd, r, tau;
+  VecQ q, jt_tau;
+  VecP theta_hat;
+  double det_jjt = 0.0;
+};
+
+/// Receive-side counters and measured delays of one incoming link.
+struct LinkReport {
+  int link = 0;  ///< index into Scenario::links
+  LinkCounts counts;
+  netem::DelayStatistics delay;
+};
+
+class AgentNode {
+ public:
+  /// @param index the agent's position in scenario.agents. The scenario must outlive the node.
+  AgentNode(const Scenario& scenario, int index);
+
+  int index() const { return index_; }
+  int id() const { return core_.id(); }
+  const AgentCore& core() const { return core_; }
+  /// Scenario link indices this agent receives on.
+  const std::vector<int>& incoming_links() const { return incoming_; }
+  const std::vector<LinkReport>& link_reports() const { return reports_; }
+  /// The account of incoming link `slot` for summary.json; `sent` is the sender's count.
+  LinkResult link_result(int slot, long sent) const;
+
+  /// Phase 1 of step k: the output sample to publish. status != kOk ends the run.
+  StepStatus begin_step(long k, OutputSample& out);
+  /// Files a neighbour's sample under its link; repeated or out-of-order steps are counted and
+  /// dropped, samples from agents that are not neighbours are ignored (returns false).
+  bool receive(const OutputSample& sample);
+  /// True once every incoming link holds the samples needed to evaluate r_j(t_k - T_ji(t_k)):
+  /// the virtual clock's rule for when step k may be computed.
+  bool has_inputs_for(long k) const;
+  /// Phase 2 of step k: tau from the neighbours, u, telemetry; then advance to t_{k+1} unless
+  /// `last`. Requires has_inputs_for(k) under the virtual clock.
+  void finish_step(long k, bool last, StepTelemetry& out);
+
+ private:
+  /// Newest step index of the sender that interpolation at t_k - T(t_k) reads.
+  long needed_step(int slot, long k) const;
+
+  const Scenario& scenario_;
+  int index_;
+  AgentCore core_;
+  std::vector<int> incoming_;
+  std::vector<netem::SampleHistory<VecX>> histories_;  ///< one per incoming link
+  std::vector<long> newest_step_;                      ///< per incoming link, -1 when empty
+  std::vector<LinkReport> reports_;
+  std::vector<NeighbourOutput> inputs_;
+};
+
+/// Capacity of each link's sample history: enough for any agent's lead over another (bounded by
+/// the delays along a path) plus the longest delay, so a needed sample is never overwritten.
+std::size_t history_capacity(const Scenario& scenario);
+
+}  // namespace tasksync

@@ -1,0 +1,42 @@
+#pragma once
+// Turns the agents' per-step telemetry into the run's outputs: RunMetrics online, timeseries.csv
+// rows, and summary.json at the end. Used by `tasksync sim` and by the coordinator alike.
+
+#include <filesystem>
+#include <span>
+
+#include "tasksync/runtime/agent_node.hpp"
+#include "tasksync/runtime/timeseries_writer.hpp"
+
+namespace tasksync {
+
+class RunRecorder {
+ public:
+  /// @throws std::runtime_error when out_dir or its files cannot be created.
+  RunRecorder(const Scenario& scenario, const std::filesystem::path& out_dir);
+
+  /// Every agent's telemetry of one control step, in scenario order.
+  void record(std::span<const StepTelemetry> agents);
+  void set_link_result(int link, const LinkResult& result) { metrics_.set_link_result(link, result); }
+  const RunMetrics& metrics() const { return metrics_; }
+  /// Control steps recorded so far.
+  long steps_recorded() const { return recorded_; }
+
+  /// Closes timeseries.csv and writes summary.json: `run_keys` (mode, clock, status, ...) then
+  /// the metrics and wall_seconds. Returns the summary.
+  nlohmann::json finish(nlohmann::json run_keys, double wall_seconds);
+
+ private:
+  const Scenario& scenario_;
+  std::filesystem::path out_dir_;
+  RunMetrics metrics_;
+  TimeseriesWriter csv_;
+  std::vector<AgentSample> samples_;
+  long recorded_ = 0;
+};
+
+/// Largest joint and parameter counts over the scenario's agents (timeseries.csv widths).
+int max_dof(const Scenario& scenario);
+int max_parameters(const Scenario& scenario);
+
+}  // namespace tasksync
