@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(tasksync VERSION 0.1.0 LANGUAGES CXX)
+project(tasksync VERSION 0.1.0 LANGUAGES C CXX)  # C: the idlc-generated DDS type
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -19,7 +19,11 @@ find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(Threads REQUIRED)
 
+add_subdirectory(proto)
 add_subdirectory(plant)
 add_subdirectory(netem)
 add_subdirectory(agent)

@@ -1,3 +1,5 @@
 add_subdirectory(control)
 add_subdirectory(runtime)
+add_subdirectory(transport)
+add_subdirectory(distributed)
 add_subdirectory(cli)

@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev liborocos-kdl-dev libboost-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libprotobuf-dev protobuf-compiler cyclonedds-dev cyclonedds-tools
   libgtest-dev libbenchmark-dev
 )
 

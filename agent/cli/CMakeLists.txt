@@ -1,2 +1,2 @@
 add_executable(tasksync main.cpp)
-target_link_libraries(tasksync PRIVATE tasksync::runtime CLI11::CLI11)
+target_link_libraries(tasksync PRIVATE tasksync::distributed CLI11::CLI11)

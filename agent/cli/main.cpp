@@ -5,8 +5,12 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 
+#include "tasksync/distributed/agent_process.hpp"
+#include "tasksync/distributed/coordinator.hpp"
+#include "tasksync/distributed/launcher.hpp"
 #include "tasksync/runtime/config_node.hpp"
 #include "tasksync/runtime/scenario.hpp"
 #include "tasksync/runtime/simulator.hpp"
@@ -59,6 +63,24 @@ int check(const std::string& file, const std::vector<std::string>& overrides) {
   return 0;
 }
 
+/// A run id unique on this host: the topic prefix that keeps concurrent runs apart.
+std::string fresh_run_id() {
+  return "r" + std::to_string(getpid()) + "x" + std::to_string(tasksync::monotonic_ns() % 1000000007);
+}
+
+int launch(tasksync::LaunchOptions options) {
+  const tasksync::Scenario s = tasksync::load_scenario(options.process.scenario_file, options.process.overrides);
+  if (options.out_dir.empty()) options.out_dir = "runs/" + s.name;
+  if (options.process.run_id.empty()) options.process.run_id = fresh_run_id();
+  const int status = tasksync::run_launcher(options);
+  const auto summary_file = options.out_dir / "summary.json";
+  if (std::filesystem::exists(summary_file)) {
+    std::ifstream in(summary_file);
+    print_summary(nlohmann::json::parse(in), options.out_dir);
+  }
+  return status;
+}
+
 int simulate(const std::string& file, const std::vector<std::string>& overrides, std::string out) {
   const tasksync::Scenario s = tasksync::load_scenario(file, overrides);
   if (out.empty()) out = "runs/" + s.name;
@@ -95,6 +117,37 @@ int main(int argc, char** argv) {
   chk->add_option("scenario", scenario, "scenario YAML file")->required();
   chk->add_option("--set", overrides, "override a scenario key: key.path=value (repeatable)");
 
+  // The distributed pieces share these options.
+  tasksync::ProcessOptions process;
+  process.run_id.clear();
+  std::string clock = "virtual";
+  int timeout_s = 60;
+  auto distributed = [&](CLI::App* cmd) {
+    cmd->add_option("scenario", process.scenario_file, "scenario YAML file")->required();
+    cmd->add_option("--set", process.overrides, "override a scenario key: key.path=value (repeatable)");
+    cmd->add_option("--clock", clock, "virtual (deterministic) or realtime (1 kHz wall clock)")
+        ->check(CLI::IsMember({"virtual", "realtime"}));
+    cmd->add_option("--run-id", process.run_id, "topic prefix shared by one run's processes");
+    cmd->add_option("--domain", process.domain, "DDS domain id (default 0)");
+    cmd->add_option("--dds-config", process.dds_config,
+                    "Cyclone DDS XML config (default: CYCLONEDDS_URI, else loopback only)");
+    cmd->add_option("--timeout", timeout_s, "seconds to wait for peers before failing (default 60)")
+        ->check(CLI::PositiveNumber);
+  };
+  tasksync::LaunchOptions launch_options;
+  CLI::App* run = app.add_subcommand("run", "N agent processes + coordinator on this host over DDS");
+  distributed(run);
+  run->add_option("--out", out, "output directory (default runs/<scenario name>)");
+  run->add_option("--agent-wrapper", launch_options.agent_wrapper,
+                  "command prefix for each agent process, e.g. 'taskset -c 1'");
+  int agent_id = 0;
+  CLI::App* agent = app.add_subcommand("agent", "one agent process (for LAN and containers)");
+  distributed(agent);
+  agent->add_option("--id", agent_id, "agent id in the scenario")->required();
+  CLI::App* coordinator = app.add_subcommand("coordinator", "collects telemetry, writes the outputs");
+  distributed(coordinator);
+  coordinator->add_option("--out", out, "output directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -103,7 +156,17 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) return simulate(scenario, overrides, out);
-    return check(scenario, overrides);
+    if (*chk) return check(scenario, overrides);
+    process.clock = clock == "realtime" ? tasksync::Clock::kRealtime : tasksync::Clock::kVirtual;
+    process.timeout = std::chrono::seconds(timeout_s);
+    if (*run) {
+      launch_options.process = process;
+      launch_options.out_dir = out;
+      return launch(launch_options);
+    }
+    if (process.run_id.empty()) process.run_id = "default";
+    if (*agent) return tasksync::run_agent(process, agent_id);
+    return tasksync::run_coordinator(process, out);
   } catch (const tasksync::ConfigError& e) {
     std::fprintf(stderr, "tasksync: %s\n", e.what());
     return kExitBadInput;

@@ -5,6 +5,7 @@ namespace tasksync {
 VecX sync_torque(SyncLaw law, double ks, const VecX& r_i, std::span<const NeighbourOutput> neighbours) {
   VecX tau = VecX::Zero(r_i.size());
   for (const NeighbourOutput& nb : neighbours) {
+    if (!nb.present) continue;
     switch (law) {
       case SyncLaw::kNone:
         break;

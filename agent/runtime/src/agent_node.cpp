@@ -39,7 +39,7 @@ StepStatus AgentNode::begin_step(long k, OutputSample& out) {
 
 bool AgentNode::receive(const OutputSample& sample) {
   for (std::size_t slot = 0; slot < incoming_.size(); ++slot) {
-    if (scenario_.agents[scenario_.links[incoming_[slot]].from].id != sample.sender) continue;
+    if (sender_id(static_cast<int>(slot)) != sample.sender) continue;
     LinkCounts& counts = reports_[slot].counts;
     if (sample.step <= newest_step_[slot]) {
       // Already held: a duplicate, or a late sample that would go back in send time.
@@ -80,13 +80,26 @@ LinkResult AgentNode::link_result(int slot, long sent) const {
   return result;
 }
 
+bool AgentNode::has_received_through(long k) const {
+  for (long newest : newest_step_) {
+    if (newest < k) return false;
+  }
+  return true;
+}
+
 void AgentNode::finish_step(long k, bool last, StepTelemetry& out) {
   const double t = k * scenario_.dt;
   for (std::size_t slot = 0; slot < incoming_.size(); ++slot) {
     const LinkSpec& link = scenario_.links[incoming_[slot]];
+    // Under the real-time clock nothing may have arrived yet: the link then contributes nothing.
+    inputs_[slot].present = !histories_[slot].empty();
+    if (!inputs_[slot].present) continue;
     const double send_time = t - link.delay.at(t);
     inputs_[slot].r = histories_[slot].at(send_time);  // r_j(0) before t = 0
-    reports_[slot].delay.add(t - std::max(send_time, 0.0));
+    // The age of what was read: under the real-time clock the wanted sample may not have
+    // arrived yet, and the newest one stands in for it.
+    const double newest = histories_[slot].time(histories_[slot].size() - 1);
+    reports_[slot].delay.add(t - std::max(std::min(send_time, newest), 0.0));
   }
   core_.compute_torque(scenario_.law, scenario_.ks, inputs_);
 

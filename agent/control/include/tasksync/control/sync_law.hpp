@@ -18,6 +18,7 @@ enum class SyncLaw {
 struct NeighbourOutput {
   VecX r;                ///< r_j(t - T_ji(t)) [m/s], size m
   double d_squared = 1;  ///< d_ji^2 of eq. 24 (used by eq. 25 only)
+  bool present = true;   ///< false while nothing has arrived from j: the link is left out
 };
 
 /// tau_i [m/s * Ks units], size m. No allocation.

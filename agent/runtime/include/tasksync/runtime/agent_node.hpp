@@ -51,6 +51,8 @@ class AgentNode {
   const AgentCore& core() const { return core_; }
   /// Scenario link indices this agent receives on.
   const std::vector<int>& incoming_links() const { return incoming_; }
+  /// Agent id of the sender on incoming link `slot`.
+  int sender_id(int slot) const { return scenario_.agents[scenario_.links[incoming_[slot]].from].id; }
   const std::vector<LinkReport>& link_reports() const { return reports_; }
   /// The account of incoming link `slot` for summary.json; `sent` is the sender's count.
   LinkResult link_result(int slot, long sent) const;
@@ -63,6 +65,8 @@ class AgentNode {
   /// True once every incoming link holds the samples needed to evaluate r_j(t_k - T_ji(t_k)):
   /// the virtual clock's rule for when step k may be computed.
   bool has_inputs_for(long k) const;
+  /// True once every incoming link has delivered its sender's step k (or later).
+  bool has_received_through(long k) const;
   /// Phase 2 of step k: tau from the neighbours, u, telemetry; then advance to t_{k+1} unless
   /// `last`. Requires has_inputs_for(k) under the virtual clock.
   void finish_step(long k, bool last, StepTelemetry& out);

@@ -1,0 +1,39 @@
+#pragma once
+// Options shared by `tasksync agent`, `tasksync coordinator` and `tasksync run`.
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "tasksync/transport/dds_transport.hpp"
+
+namespace tasksync {
+
+enum class Clock {
+  kVirtual,   ///< deterministic: step k waits for the neighbour samples the link model says arrived
+  kRealtime,  ///< 1 kHz wall-clock loop with absolute deadlines
+};
+
+/// "virtual" / "realtime".
+const char* to_string(Clock clock);
+
+struct ProcessOptions {
+  std::string scenario_file;
+  std::vector<std::string> overrides;  ///< --set key=value
+  std::string run_id = "default";      ///< topic prefix shared by one run's processes
+  Clock clock = Clock::kVirtual;
+  std::uint32_t domain = 0;
+  std::string dds_config;              ///< Cyclone XML; empty: CYCLONEDDS_URI or loopback
+  /// How long to wait for discovery, START, or a neighbour's sample before giving up.
+  std::chrono::seconds timeout{60};
+};
+
+/// Transport options for a process with these roles.
+transport::DdsOptions dds_options(const ProcessOptions& options, std::array<bool, transport::kChannelCount> write,
+                                  std::array<bool, transport::kChannelCount> read);
+
+/// Nanoseconds on CLOCK_REALTIME (cross-host stamps) and CLOCK_MONOTONIC (deadlines).
+std::int64_t realtime_ns();
+std::int64_t monotonic_ns();
+
+}  // namespace tasksync

@@ -1,0 +1,259 @@
+#include "tasksync/distributed/agent_process.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <time.h>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <cstdio>
+
+#include "tasksync/distributed/wire.hpp"
+#include "tasksync/netem/delay_statistics.hpp"
+#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/runtime/simulator.hpp"
+#include "tasksync/transport/dds_transport.hpp"
+
+namespace tasksync {
+namespace {
+
+using transport::Channel;
+
+constexpr std::array<bool, transport::kChannelCount> kAgentWrites{true, true, true};
+constexpr std::array<bool, transport::kChannelCount> kAgentReads{true, false, true};
+constexpr std::int32_t kFifoPriority = 50;
+/// How long a real-time agent waits for its neighbours' last samples after its own last step.
+constexpr auto kRealtimeDrainGrace = std::chrono::milliseconds(200);
+
+/// Files decoded neighbour outputs into the node; counts what does not decode, per sender.
+class OutputSink final : public transport::Sink {
+ public:
+  OutputSink(AgentNode& node, int task_dim, std::vector<long>& invalid_by_slot)
+      : node_(node), task_dim_(task_dim), invalid_(invalid_by_slot) {}
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
+    if (wire::decode_output(bytes, task_dim_, codec_, sample_) && static_cast<std::uint32_t>(sample_.sender) == key) {
+      node_.receive(sample_);
+      return;
+    }
+    const auto& links = node_.incoming_links();
+    for (std::size_t slot = 0; slot < links.size(); ++slot) {
+      if (node_.sender_id(static_cast<int>(slot)) == static_cast<int>(key)) ++invalid_[slot];
+    }
+  }
+
+ private:
+  AgentNode& node_;
+  int task_dim_;
+  std::vector<long>& invalid_;
+  wire::Codec codec_;
+  OutputSample sample_;
+};
+
+/// Collects run-control messages of this run.
+class ControlSink final : public transport::Sink {
+ public:
+  explicit ControlSink(std::string run_id) : run_id_(std::move(run_id)) {}
+  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+    wire::RunControl message;
+    if (!wire::decode_control(bytes, message) || message.run_id() != run_id_) return;
+    if (message.kind() == wire::RunControl::START) {
+      started = true;
+      start_wall_ns = message.start_wall_ns();
+    } else if (message.kind() == wire::RunControl::STOP) {
+      stopped = true;
+      stop_reason = message.reason();
+    }
+  }
+  bool started = false, stopped = false;
+  std::int64_t start_wall_ns = 0;
+  std::string stop_reason;
+
+ private:
+  std::string run_id_;
+};
+
+/// SCHED_FIFO, locked memory and 1 ns timer slack when permitted; warns when not.
+bool enter_realtime(int id) {
+  prctl(PR_SET_TIMERSLACK, 1);
+  bool granted = true;
+  sched_param param{};
+  param.sched_priority = kFifoPriority;
+  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+    std::fprintf(stderr, "agent %d: warning: SCHED_FIFO not permitted, running SCHED_OTHER\n", id);
+    granted = false;
+  }
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    std::fprintf(stderr, "agent %d: warning: mlockall not permitted, pages may fault\n", id);
+  }
+  return granted;
+}
+
+void sleep_until(std::int64_t monotonic_deadline_ns) {
+  timespec ts{static_cast<time_t>(monotonic_deadline_ns / 1'000'000'000),
+              static_cast<long>(monotonic_deadline_ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+}  // namespace
+
+int run_agent(const ProcessOptions& options, int id) {
+  const Scenario scenario = load_scenario(options.scenario_file, options.overrides);
+  const int index = wire::agent_index(scenario, id);
+  if (index < 0) throw ConfigError(options.scenario_file + ": agents: no agent has id " + std::to_string(id));
+  const int n_agents = static_cast<int>(scenario.agents.size());
+  const std::string name = "agent " + std::to_string(id);
+
+  boost::asio::io_context io;
+  bool interrupted = false;
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code& ec, int) { interrupted = !ec; });
+
+  transport::DdsTransport net(dds_options(options, kAgentWrites, kAgentReads));
+  AgentNode node(scenario, index);
+  std::vector<long> invalid(node.incoming_links().size(), 0);
+  OutputSink outputs(node, scenario.trajectory.dim(), invalid);
+  ControlSink control(options.run_id);
+  wire::Codec codec;
+  wire::AgentReport report;
+  report.set_agent(id);
+  report.set_ok(true);
+
+  auto fail = [&](const std::string& why) {
+    report.set_ok(false);
+    report.set_error(why);
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), why.c_str());
+  };
+  const auto deadline_of = [&] { return std::chrono::steady_clock::now() + options.timeout; };
+
+  // Discovery: every agent's output writer and reader matched, and the coordinator's telemetry
+  // reader; then READY, then wait for START.
+  auto give_up_at = deadline_of();
+  bool ready_sent = false;
+  while (!control.started && !interrupted && !control.stopped) {
+    io.poll();
+    net.take(Channel::kControl, control);
+    if (!ready_sent && net.matched_writers(Channel::kOutput) >= n_agents &&
+        net.matched_readers(Channel::kOutput) >= n_agents && net.matched_readers(Channel::kTelemetry) >= 1) {
+      wire::RunControl ready;
+      ready.set_kind(wire::RunControl::READY);
+      ready.set_agent(id);
+      ready.set_run_id(options.run_id);
+      const auto bytes = wire::encode_control(ready);
+      net.publish(Channel::kControl, id, bytes);
+      ready_sent = true;
+    }
+    if (std::chrono::steady_clock::now() > give_up_at) {
+      fail(ready_sent ? "no START from the coordinator" : "discovery incomplete: matched " +
+                        std::to_string(net.matched_writers(Channel::kOutput)) + " of " +
+                        std::to_string(n_agents) + " agents' outputs");
+      return 1;
+    }
+    net.wait(std::chrono::milliseconds(20));
+  }
+  if (!control.started) return interrupted ? 1 : 0;
+
+  const bool realtime = options.clock == Clock::kRealtime;
+  netem::DelayStatistics lateness;
+  long deadline_misses = 0;
+  bool fifo = false;
+  std::int64_t t0_monotonic = 0;
+  const std::int64_t period_ns = static_cast<std::int64_t>(scenario.dt * 1e9 + 0.5);
+  if (realtime) {
+    fifo = enter_realtime(id);
+    t0_monotonic = monotonic_ns() + (control.start_wall_ns - realtime_ns());
+  }
+
+  OutputSample out;
+  StepTelemetry telemetry;
+  const long steps = scenario.steps();
+  long sent = 0;
+  for (long k = 0; k <= steps && report.ok(); ++k) {
+    if (realtime) {
+      const std::int64_t deadline = t0_monotonic + k * period_ns;
+      sleep_until(deadline);
+      const double late = static_cast<double>(monotonic_ns() - deadline) * 1e-9;
+      lateness.add(late);
+      if (late > scenario.dt) ++deadline_misses;
+    }
+    const StepStatus status = node.begin_step(k, out);
+    if (status != StepStatus::kOk) {
+      fail("t = " + std::to_string(k * scenario.dt) + " s: " + describe(status));
+      break;
+    }
+    net.publish(Channel::kOutput, id, wire::encode_output(out, realtime_ns(), codec));
+    ++sent;
+    net.take(Channel::kOutput, outputs);
+    if (!realtime) {
+      // Virtual clock: wait on the transport for the samples the link model says have arrived.
+      give_up_at = deadline_of();
+      while (!node.has_inputs_for(k) && !interrupted && !control.stopped) {
+        if (std::chrono::steady_clock::now() > give_up_at) {
+          fail("step " + std::to_string(k) + ": no neighbour sample for " +
+               std::to_string(options.timeout.count()) + " s");
+          break;
+        }
+        net.wait(std::chrono::milliseconds(100));
+        net.take(Channel::kOutput, outputs);
+        io.poll();
+        net.take(Channel::kControl, control);
+      }
+    }
+    io.poll();
+    if (k % 64 == 0) net.take(Channel::kControl, control);
+    if (interrupted || control.stopped) {
+      fail(interrupted ? "interrupted" : "stopped by the coordinator: " + control.stop_reason);
+      break;
+    }
+    if (!report.ok()) break;
+    node.finish_step(k, k == steps, telemetry);
+    net.publish(Channel::kTelemetry, id, wire::encode_step(telemetry, codec));
+  }
+
+  // Take what the neighbours still send after our last step, so the link counts are complete:
+  // everything, under the virtual clock (reliable); what arrives within a grace period, else.
+  give_up_at = realtime ? std::chrono::steady_clock::now() + kRealtimeDrainGrace : deadline_of();
+  while (report.ok() && !node.has_received_through(steps) && !interrupted && !control.stopped &&
+         std::chrono::steady_clock::now() < give_up_at) {
+    net.wait(std::chrono::milliseconds(20));
+    net.take(Channel::kOutput, outputs);
+    net.take(Channel::kControl, control);
+    io.poll();
+  }
+  report.set_sent(sent);
+  for (std::size_t slot = 0; slot < node.incoming_links().size(); ++slot) {
+    const LinkResult r = node.link_result(static_cast<int>(slot), 0);
+    wire::LinkStats* link = report.add_links();
+    link->set_from(node.sender_id(static_cast<int>(slot)));
+    link->set_to(id);
+    link->set_received(r.counts.received);
+    link->set_late_dropped(r.counts.late_dropped);
+    link->set_duplicates(r.counts.duplicates);
+    link->set_invalid(invalid[slot]);
+    link->set_delay_p50(r.delay_p50);
+    link->set_delay_p99(r.delay_p99);
+    link->set_delay_max(r.delay_max);
+  }
+  if (realtime) {
+    wire::LoopStats* loop = report.mutable_loop();
+    loop->set_steps(lateness.count());
+    loop->set_deadline_misses(deadline_misses);
+    loop->set_lateness_p50(lateness.quantile(0.5));
+    loop->set_lateness_p99(lateness.quantile(0.99));
+    loop->set_lateness_max(lateness.max());
+    loop->set_realtime_scheduling(fifo);
+  }
+  net.publish(Channel::kTelemetry, id, wire::encode_report(report, codec));
+
+  // Linger until the coordinator says STOP, so reliable data is delivered before we leave.
+  give_up_at = deadline_of();
+  while (!control.stopped && !interrupted && std::chrono::steady_clock::now() < give_up_at) {
+    net.wait(std::chrono::milliseconds(50));
+    net.take(Channel::kControl, control);
+    io.poll();
+  }
+  return report.ok() ? 0 : 1;
+}
+
+}  // namespace tasksync

@@ -1,0 +1,227 @@
+#include "tasksync/distributed/coordinator.hpp"
+
+#include <unistd.h>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <cstdio>
+
+#include "tasksync/distributed/wire.hpp"
+#include "tasksync/runtime/run_recorder.hpp"
+#include "tasksync/runtime/simulator.hpp"
+#include "tasksync/transport/dds_transport.hpp"
+
+namespace tasksync {
+namespace {
+
+using transport::Channel;
+
+constexpr std::array<bool, transport::kChannelCount> kCoordinatorWrites{false, false, true};
+constexpr std::array<bool, transport::kChannelCount> kCoordinatorReads{false, true, true};
+/// Lead of the real-time start over the START message, for it to reach every agent [ns].
+constexpr std::int64_t kRealtimeStartLeadNs = 500'000'000;
+
+/// Telemetry of the steps not yet complete, in a ring indexed by step (bounded by the agents'
+/// largest lead over each other), plus the agents' final reports.
+class TelemetrySink final : public transport::Sink {
+ public:
+  TelemetrySink(const Scenario& s, RunRecorder& recorder)
+      : s_(s), recorder_(recorder), n_(s.agents.size()), capacity_(history_capacity(s)),
+        slots_(capacity_ * n_), filled_(capacity_, 0), reports_(n_) {}
+
+  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+    if (!wire::decode_telemetry(bytes, s_, codec_, step_)) {
+      ++invalid;
+      return;
+    }
+    if (codec_.telemetry.has_report()) {
+      const wire::AgentReport& r = codec_.telemetry.report();
+      reports_[wire::agent_index(s_, r.agent())] = r;
+      if (!r.ok() && failure.empty()) failure = "agent " + std::to_string(r.agent()) + ": " + r.error();
+      return;
+    }
+    if (step_.status != StepStatus::kOk && failure.empty()) {
+      failure = "agent " + std::to_string(step_.agent) + ": " + describe(step_.status);
+    }
+    if (step_.step < next_step || step_.step >= next_step + static_cast<long>(capacity_)) {
+      ++dropped;
+      return;
+    }
+    const std::size_t ring = step_.step % capacity_;
+    slots_[ring * n_ + wire::agent_index(s_, step_.agent)] = step_;
+    ++filled_[ring];
+    // Record every step that is now complete, in order.
+    for (std::size_t r = next_step % capacity_; filled_[r] == n_; r = next_step % capacity_) {
+      recorder_.record(std::span(slots_).subspan(r * n_, n_));
+      filled_[r] = 0;
+      ++next_step;
+    }
+  }
+
+  bool all_reported() const {
+    for (const auto& r : reports_) {
+      if (!r.has_value()) return false;
+    }
+    return true;
+  }
+  const std::vector<std::optional<wire::AgentReport>>& reports() const { return reports_; }
+
+  long next_step = 0;  ///< first step not yet recorded
+  long invalid = 0, dropped = 0;
+  std::string failure;
+
+ private:
+  const Scenario& s_;
+  RunRecorder& recorder_;
+  std::size_t n_, capacity_;
+  std::vector<StepTelemetry> slots_;
+  std::vector<std::size_t> filled_;
+  std::vector<std::optional<wire::AgentReport>> reports_;
+  wire::Codec codec_;
+  StepTelemetry step_;
+};
+
+class ReadySink final : public transport::Sink {
+ public:
+  ReadySink(const Scenario& s, std::string run_id) : s_(s), run_id_(std::move(run_id)), ready(s.agents.size()) {}
+  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+    wire::RunControl m;
+    if (!wire::decode_control(bytes, m) || m.run_id() != run_id_ || m.kind() != wire::RunControl::READY) return;
+    const int i = wire::agent_index(s_, m.agent());
+    if (i >= 0) ready[i] = true;
+  }
+  std::string missing() const {
+    std::string out;
+    for (std::size_t i = 0; i < ready.size(); ++i) {
+      if (!ready[i]) out += (out.empty() ? "" : ", ") + std::to_string(s_.agents[i].id);
+    }
+    return out;
+  }
+
+ private:
+  const Scenario& s_;
+  std::string run_id_;
+
+ public:
+  std::vector<bool> ready;
+};
+
+void publish_control(transport::Transport& net, const std::string& run_id, wire::RunControl::Kind kind,
+                     std::int64_t start_wall_ns = 0, const std::string& reason = "") {
+  wire::RunControl m;
+  m.set_kind(kind);
+  m.set_run_id(run_id);
+  m.set_start_wall_ns(start_wall_ns);
+  m.set_reason(reason);
+  net.publish(Channel::kControl, 0, wire::encode_control(m));
+}
+
+}  // namespace
+
+int run_coordinator(const ProcessOptions& options, const std::filesystem::path& out_dir) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const Scenario scenario = load_scenario(options.scenario_file, options.overrides);
+  const bool live = isatty(STDERR_FILENO);
+
+  boost::asio::io_context io;
+  bool interrupted = false;
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code& ec, int) { interrupted = !ec; });
+
+  transport::DdsTransport net(dds_options(options, kCoordinatorWrites, kCoordinatorReads));
+  RunRecorder recorder(scenario, out_dir);
+  TelemetrySink telemetry(scenario, recorder);
+  ReadySink ready(scenario, options.run_id);
+
+  std::string failure;
+  auto give_up_at = std::chrono::steady_clock::now() + options.timeout;
+  while (!ready.missing().empty() && !interrupted) {
+    net.wait(std::chrono::milliseconds(50));
+    net.take(Channel::kControl, ready);
+    io.poll();
+    if (std::chrono::steady_clock::now() > give_up_at) {
+      failure = "agents not ready after " + std::to_string(options.timeout.count()) + " s: " + ready.missing();
+      break;
+    }
+  }
+  if (failure.empty() && !interrupted) {
+    publish_control(net, options.run_id, wire::RunControl::START,
+                    options.clock == Clock::kRealtime ? realtime_ns() + kRealtimeStartLeadNs : 0);
+  }
+
+  const long total_steps = scenario.steps() + 1;
+  auto last_progress = std::chrono::steady_clock::now();
+  long last_next = 0;
+  give_up_at = std::chrono::steady_clock::now() + options.timeout;
+  while (failure.empty() && !interrupted && !(telemetry.all_reported() && telemetry.next_step >= total_steps)) {
+    net.wait(std::chrono::milliseconds(50));
+    net.take(Channel::kTelemetry, telemetry);
+    io.poll();
+    if (!telemetry.failure.empty()) failure = telemetry.failure;
+    const auto now = std::chrono::steady_clock::now();
+    if (telemetry.next_step != last_next) {
+      last_next = telemetry.next_step;
+      give_up_at = now + options.timeout;
+    } else if (now > give_up_at) {
+      failure = "no progress for " + std::to_string(options.timeout.count()) + " s at step " +
+                std::to_string(telemetry.next_step);
+    }
+    if (live && now - last_progress > std::chrono::milliseconds(200)) {
+      last_progress = now;
+      std::fprintf(stderr, "\r  t = %6.2f / %.2f s   worst sync error %.4f m   dropped %ld ",
+                   recorder.metrics().last_time(), scenario.duration, recorder.metrics().worst_sync_error(),
+                   telemetry.dropped);
+    }
+  }
+  if (live) std::fprintf(stderr, "\r%70s\r", "");
+  const std::string status = interrupted ? "incomplete" : failure.empty() ? "ok" : "failed";
+  publish_control(net, options.run_id, wire::RunControl::STOP, 0, status);
+
+  // Links and loop statistics from the agents' reports.
+  nlohmann::json loops = nlohmann::json::object();
+  for (const auto& report : telemetry.reports()) {
+    if (!report) continue;
+    for (const wire::LinkStats& l : report->links()) {
+      for (std::size_t k = 0; k < scenario.links.size(); ++k) {
+        const LinkSpec& spec = scenario.links[k];
+        if (scenario.agents[spec.from].id != static_cast<int>(l.from()) ||
+            scenario.agents[spec.to].id != static_cast<int>(l.to())) continue;
+        const auto& sender = telemetry.reports()[spec.from];
+        LinkResult r;
+        r.counts.sent = sender ? static_cast<long>(sender->sent()) : 0;
+        r.counts.received = static_cast<long>(l.received());
+        r.counts.lost = std::max(0L, r.counts.sent - r.counts.received);
+        r.counts.late_dropped = static_cast<long>(l.late_dropped());
+        r.counts.duplicates = static_cast<long>(l.duplicates());
+        r.counts.invalid = static_cast<long>(l.invalid());
+        r.delay_p50 = l.delay_p50();
+        r.delay_p99 = l.delay_p99();
+        r.delay_max = l.delay_max();
+        recorder.set_link_result(static_cast<int>(k), r);
+      }
+    }
+    if (report->has_loop()) {
+      const wire::LoopStats& l = report->loop();
+      loops[std::to_string(report->agent())] = {{"steps", l.steps()},
+                                                {"deadline_misses", l.deadline_misses()},
+                                                {"lateness_p50", l.lateness_p50()},
+                                                {"lateness_p99", l.lateness_p99()},
+                                                {"lateness_max", l.lateness_max()},
+                                                {"sched_fifo", l.realtime_scheduling()}};
+    }
+  }
+  nlohmann::json run_keys = {{"mode", "run"},
+                             {"clock", to_string(options.clock)},
+                             {"status", status},
+                             {"run_id", options.run_id},
+                             {"telemetry_invalid", telemetry.invalid},
+                             {"telemetry_dropped", telemetry.dropped}};
+  if (!failure.empty()) run_keys["error"] = failure;
+  if (interrupted) run_keys["error"] = "interrupted by a signal";
+  if (!loops.empty()) run_keys["loop"] = loops;
+  recorder.finish(run_keys, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+  if (!failure.empty()) std::fprintf(stderr, "coordinator: run failed: %s\n", failure.c_str());
+  return status == "ok" ? 0 : 1;
+}
+
+}  // namespace tasksync

@@ -1,0 +1,166 @@
+#include "tasksync/distributed/launcher.hpp"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <thread>
+
+#include "tasksync/runtime/scenario.hpp"
+
+extern char** environ;
+
+namespace tasksync {
+namespace {
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  int status = -1;  ///< exit status once reaped; 128 + signal if killed
+  bool done = false;
+};
+
+volatile sig_atomic_t g_signal = 0;
+void on_signal(int sig) { g_signal = sig; }
+
+std::string self_path() {
+  char path[4096];
+  const ssize_t n = readlink("/proc/self/exe", path, sizeof path - 1);
+  if (n <= 0) throw std::runtime_error("cannot find the tasksync binary (/proc/self/exe)");
+  path[n] = '\0';
+  return path;
+}
+
+pid_t spawn(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ);
+  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+std::vector<std::string> common_args(const ProcessOptions& o) {
+  std::vector<std::string> args{o.scenario_file, "--run-id", o.run_id, "--clock", to_string(o.clock),
+                                "--domain", std::to_string(o.domain), "--timeout",
+                                std::to_string(o.timeout.count())};
+  if (!o.dds_config.empty()) args.insert(args.end(), {"--dds-config", o.dds_config});
+  for (const std::string& s : o.overrides) args.insert(args.end(), {"--set", s});
+  return args;
+}
+
+/// Reaps every child that has exited; returns true if one did.
+bool reap(std::vector<Child>& children) {
+  bool any = false;
+  for (Child& c : children) {
+    if (c.done) continue;
+    int raw = 0;
+    if (waitpid(c.pid, &raw, WNOHANG) == c.pid) {
+      c.done = true;
+      c.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+      any = true;
+    }
+  }
+  return any;
+}
+
+void signal_all(std::vector<Child>& children, int sig) {
+  for (Child& c : children) {
+    if (!c.done) kill(c.pid, sig);
+  }
+}
+
+/// SIGTERM to every child still running, SIGKILL after a grace period: nobody is left behind.
+void stop_all(std::vector<Child>& children) {
+  signal_all(children, SIGTERM);
+  for (int waited = 0; waited < 100; ++waited) {
+    reap(children);
+    bool running = false;
+    for (const Child& c : children) running = running || !c.done;
+    if (!running) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  signal_all(children, SIGKILL);
+  for (Child& c : children) {
+    if (!c.done) {
+      waitpid(c.pid, nullptr, 0);
+      c.done = true;
+      c.status = 128 + SIGKILL;
+    }
+  }
+}
+
+}  // namespace
+
+int run_launcher(const LaunchOptions& o) {
+  const Scenario scenario = load_scenario(o.process.scenario_file, o.process.overrides);  // bad input: exit 2
+  const std::string self = self_path();
+
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  std::vector<Child> children;
+  std::vector<std::string> wrapper;
+  std::istringstream words(o.agent_wrapper);
+  for (std::string w; words >> w;) wrapper.push_back(w);
+  try {
+    std::vector<std::string> argv{self, "coordinator"};
+    for (const std::string& a : common_args(o.process)) argv.push_back(a);
+    argv.insert(argv.end(), {"--out", o.out_dir.string()});
+    children.push_back({"coordinator", spawn(argv)});
+    for (const AgentSpec& agent : scenario.agents) {
+      std::vector<std::string> args = wrapper;
+      args.insert(args.end(), {self, "agent"});
+      for (const std::string& a : common_args(o.process)) args.push_back(a);
+      args.insert(args.end(), {"--id", std::to_string(agent.id)});
+      children.push_back({"agent " + std::to_string(agent.id), spawn(args)});
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tasksync run: %s\n", e.what());
+    stop_all(children);
+    return 1;
+  }
+
+  // Supervise: the run ends when the coordinator does; an agent that fails ends it early.
+  std::string failed_part;
+  while (!children[0].done) {
+    if (g_signal) {
+      signal_all(children, g_signal);  // children shut down cleanly; the coordinator writes a summary
+      g_signal = 0;
+    }
+    reap(children);
+    for (const Child& c : children) {
+      if (c.done && c.status != 0 && failed_part.empty() && &c != &children[0]) {
+        failed_part = c.name + " exited with status " + std::to_string(c.status);
+        signal_all(children, SIGTERM);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // Agents leave after the coordinator's STOP; give them a moment, then make sure.
+  for (int waited = 0; waited < 100; ++waited) {
+    reap(children);
+    bool running = false;
+    for (const Child& c : children) running = running || !c.done;
+    if (!running) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  stop_all(children);
+  for (const Child& c : children) {
+    if (c.status != 0 && failed_part.empty()) failed_part = c.name + " exited with status " + std::to_string(c.status);
+  }
+  if (!failed_part.empty()) {
+    std::fprintf(stderr, "tasksync run: failed: %s\n", failed_part.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace tasksync

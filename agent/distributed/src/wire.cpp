@@ -1,0 +1,124 @@
+#include "tasksync/distributed/wire.hpp"
+
+#include <cmath>
+
+namespace tasksync::wire {
+namespace {
+
+template <typename Vec>
+void put(const Vec& v, google::protobuf::RepeatedField<double>* field) {
+  field->Clear();
+  for (int i = 0; i < v.size(); ++i) field->Add(v[i]);
+}
+
+/// Copies a repeated field of exactly `size` finite numbers.
+template <typename Vec>
+bool get(const google::protobuf::RepeatedField<double>& field, int size, Vec& out) {
+  if (field.size() != size) return false;
+  out.resize(size);
+  for (int i = 0; i < size; ++i) {
+    if (!std::isfinite(field[i])) return false;
+    out[i] = field[i];
+  }
+  return true;
+}
+
+std::span<const std::uint8_t> serialize(const google::protobuf::MessageLite& message, Codec& codec) {
+  codec.buffer.resize(message.ByteSizeLong());
+  message.SerializeWithCachedSizesToArray(codec.buffer.data());
+  return codec.buffer;
+}
+
+}  // namespace
+
+int agent_index(const Scenario& scenario, std::uint32_t id) {
+  for (std::size_t i = 0; i < scenario.agents.size(); ++i) {
+    if (scenario.agents[i].id == static_cast<int>(id)) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::span<const std::uint8_t> encode_output(const OutputSample& s, std::int64_t wall_send_ns, Codec& codec) {
+  AgentOutput& m = codec.output;
+  m.set_sender(s.sender);
+  m.set_step(s.step);
+  m.set_send_time(s.send_time);
+  m.set_wall_send_ns(wall_send_ns);
+  put(s.r, m.mutable_r());
+  put(s.x, m.mutable_x());
+  return serialize(m, codec);
+}
+
+bool decode_output(std::span<const std::uint8_t> bytes, int task_dim, Codec& codec, OutputSample& out,
+                   std::int64_t* wall_send_ns) {
+  AgentOutput& m = codec.output;
+  if (!m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) return false;
+  if (!std::isfinite(m.send_time()) || m.send_time() < 0.0) return false;
+  if (!get(m.r(), task_dim, out.r) || !get(m.x(), task_dim, out.x)) return false;
+  out.sender = static_cast<int>(m.sender());
+  out.step = static_cast<long>(m.step());
+  out.send_time = m.send_time();
+  if (wall_send_ns) *wall_send_ns = m.wall_send_ns();
+  return true;
+}
+
+std::span<const std::uint8_t> encode_step(const tasksync::StepTelemetry& s, Codec& codec) {
+  tasksync::wire::StepTelemetry& m = *codec.telemetry.mutable_step();
+  m.set_agent(s.agent);
+  m.set_step(s.step);
+  m.set_t(s.t);
+  m.set_status(static_cast<tasksync::wire::StepStatus>(s.status));
+  put(s.x, m.mutable_x());
+  put(s.xd, m.mutable_xd());
+  put(s.r, m.mutable_r());
+  put(s.tau, m.mutable_tau());
+  put(s.q, m.mutable_q());
+  put(s.jt_tau, m.mutable_jt_tau());
+  put(s.theta_hat, m.mutable_theta_hat());
+  m.set_det_jjt(s.det_jjt);
+  return serialize(codec.telemetry, codec);
+}
+
+std::span<const std::uint8_t> encode_report(const AgentReport& report, Codec& codec) {
+  *codec.telemetry.mutable_report() = report;
+  return serialize(codec.telemetry, codec);
+}
+
+bool decode_telemetry(std::span<const std::uint8_t> bytes, const Scenario& scenario, Codec& codec,
+                      tasksync::StepTelemetry& out) {
+  Telemetry& t = codec.telemetry;
+  if (!t.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) return false;
+  if (t.has_report()) return agent_index(scenario, t.report().agent()) >= 0;
+  if (!t.has_step()) return false;
+  const tasksync::wire::StepTelemetry& m = t.step();
+  const int index = agent_index(scenario, m.agent());
+  if (index < 0) return false;
+  const int m_dim = scenario.trajectory.dim();
+  const int n = static_cast<int>(scenario.agents[index].links.size());
+  const int p = static_cast<int>(scenario.agents[index].theta_hat0.size());
+  if (!(get(m.x(), m_dim, out.x) && get(m.xd(), m_dim, out.xd) && get(m.r(), m_dim, out.r) &&
+        get(m.tau(), m_dim, out.tau) && get(m.q(), n, out.q) && get(m.jt_tau(), n, out.jt_tau) &&
+        get(m.theta_hat(), p, out.theta_hat))) {
+    return false;
+  }
+  if (m.step() > static_cast<std::uint64_t>(scenario.steps())) return false;
+  out.agent = static_cast<int>(m.agent());
+  out.step = static_cast<long>(m.step());
+  out.t = m.t();
+  out.status = static_cast<tasksync::StepStatus>(m.status());
+  out.det_jjt = m.det_jjt();
+  return true;
+}
+
+std::vector<std::uint8_t> encode_control(const RunControl& control) {
+  std::vector<std::uint8_t> bytes(control.ByteSizeLong());
+  control.SerializeToArray(bytes.data(), static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control) {
+  return control.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) &&
+         control.kind() != RunControl::KIND_UNSPECIFIED;
+}
+
+}  // namespace tasksync::wire

@@ -1,0 +1,47 @@
+#pragma once
+// Transport over Cyclone DDS (C API). This header is the only one in the project that the DDS
+// implementation stands behind; nothing outside dds_transport.cpp includes <dds/dds.h>.
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include "tasksync/transport/transport.hpp"
+
+namespace tasksync::transport {
+
+struct DdsOptions {
+  std::string run_id;        ///< topic prefix: concurrent runs and parallel tests never cross
+  std::uint32_t domain = 0;  ///< DDS domain id
+  /// Cyclone XML configuration; empty: CYCLONEDDS_URI if set, else the built-in loopback config.
+  std::string config;
+  /// Output topic QoS: best-effort keep-last (real-time clock) or reliable keep-all (virtual).
+  bool realtime_outputs = false;
+  std::array<bool, kChannelCount> write{};  ///< channels this process publishes on
+  std::array<bool, kChannelCount> read{};   ///< channels this process subscribes to
+};
+
+/// Depth of the real-time output readers' keep-last history [samples].
+inline constexpr int kRealtimeOutputDepth = 64;
+
+/// The loopback configuration shipped as deploy/cyclonedds/loopback.xml.
+const char* loopback_config();
+
+class DdsTransport final : public Transport {
+ public:
+  /// @throws std::runtime_error naming the DDS call and its return code.
+  explicit DdsTransport(const DdsOptions& options);
+  ~DdsTransport() override;
+
+  void publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;
+  int take(Channel channel, Sink& sink) override;
+  void wait(std::chrono::milliseconds timeout) override;
+  int matched_readers(Channel channel) const override;
+  int matched_writers(Channel channel) const override;
+
+ private:
+  struct Entities;
+  std::unique_ptr<Entities> e_;
+};
+
+}  // namespace tasksync::transport

@@ -1,0 +1,41 @@
+#pragma once
+// The transport boundary: keyed byte messages on three channels. The agent runtime and the
+// coordinator see only this interface; DDS lives behind it (dds_transport.hpp), and an in-memory
+// bus serves unit tests (memory_transport.hpp).
+
+#include <chrono>
+#include <cstdint>
+#include <span>
+
+namespace tasksync::transport {
+
+enum class Channel {
+  kOutput = 0,     ///< AgentOutput, keyed by sender: r_i every step
+  kTelemetry = 1,  ///< Telemetry, keyed by agent: to the coordinator
+  kControl = 2,    ///< RunControl: READY / START / STOP
+};
+inline constexpr int kChannelCount = 3;
+
+/// Receives the messages of one take() call.
+class Sink {
+ public:
+  virtual ~Sink() = default;
+  virtual void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) = 0;
+};
+
+class Transport {
+ public:
+  virtual ~Transport() = default;
+  /// Sends one message. @throws std::runtime_error when the transport fails.
+  virtual void publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) = 0;
+  /// Hands every message received on `channel` since the last call to `sink`; returns the count.
+  virtual int take(Channel channel, Sink& sink) = 0;
+  /// Blocks until a message may be waiting on a read channel, or until `timeout`.
+  virtual void wait(std::chrono::milliseconds timeout) = 0;
+  /// Remote endpoints matched on `channel`: readers of what this process writes, or writers of
+  /// what it reads.
+  virtual int matched_readers(Channel channel) const = 0;
+  virtual int matched_writers(Channel channel) const = 0;
+};
+
+}  // namespace tasksync::transport
