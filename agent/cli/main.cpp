@@ -83,6 +83,7 @@ int launch(tasksync::LaunchOptions options) {
 
 int simulate(const std::string& file, const std::vector<std::string>& overrides, std::string out) {
   const tasksync::Scenario s = tasksync::load_scenario(file, overrides);
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (out.empty()) out = "runs/" + s.name;
   const bool live = isatty(STDERR_FILENO);
   const auto progress = [live](const tasksync::SimulationProgress& p) {

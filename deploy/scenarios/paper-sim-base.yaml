@@ -24,8 +24,8 @@ controller:
   Lambda: 10.0          # Lambda = 10 I
   KJ: 2.0               # K_J = 2 I
   # CHOICE: Gamma^-1 is not printed. 0.001 on the inertial D entries, 1.0 on the gravity G entries
-  # (Gamma^-1 = I diverges within 0.02 s: the inertial columns of Y carry accelerations of
-  # hundreds of rad/s^2 in the first milliseconds).
+  # (Gamma^-1 = I diverges within 0.02 s: the inertial columns of Y carry the reference
+  # accelerations a, tens to hundreds of rad/s^2 in the first milliseconds).
   gamma_inv: {inertial: 0.001, gravity: 1.0}
   theta_hat0_scale: 0.8 # CHOICE: Theta_hat(0) = 0.8 Theta_true
 

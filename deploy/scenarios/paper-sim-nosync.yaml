@@ -1,4 +1,4 @@
-# Fig. 2(a), 3(a-like): independent tracking, Ks = 0.
+# Fig. 2(a): independent tracking, Ks = 0 (sub-tasks on, as in the base).
 extends: paper-sim-base.yaml
 name: paper-sim-nosync
 description: Section V.A without synchronization (Ks = 0), no delays.

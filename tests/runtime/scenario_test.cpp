@@ -70,6 +70,18 @@ TEST(Scenario, OverridesApplyBeforeValidation) {
   EXPECT_DOUBLE_EQ(s.agents[1].q0[0], 0.4);
 }
 
+TEST(Scenario, NullMeansAbsentAndAgentKeysWinOverShared) {
+  const Scenario s = load_scenario(scenario_path("paper-sim-sync.yaml"),
+                                   {"agents.0.subtask=~", "agents.1.controller={theta_hat0: [1, 2, 3, 4, 5]}"});
+  EXPECT_EQ(s.agents[0].gains.subtask.kind, Subtask::Kind::kNone);
+  EXPECT_DOUBLE_EQ(s.agents[1].theta_hat0[4], 5.0);  // its own list, though the shared scale is set
+}
+
+TEST(Scenario, RejectsOverridesThroughScalars) {
+  expect_config_error(scenario_path("paper-sim-sync.yaml"), {"controller.Kt.0=1"}, {"--set controller.Kt.0"});
+  expect_config_error(scenario_path("paper-sim-sync.yaml"), {"agents.9.q0=[1]"}, {"out of range"});
+}
+
 TEST(Scenario, RejectsUnbalancedGraph) {
   expect_config_error(scenario_path("paper-sim-sync.yaml"),
                       {"links=[{from: 1, to: 2}, {from: 2, to: 3}, {from: 3, to: 4}, {from: 4, to: 1}, "

@@ -126,7 +126,8 @@ TEST(Simulator, IsDeterministic) {
 
 TEST(Simulator, ReportsAFailedRunAndKeepsItsOutputs) {
   const test::TempDir dir;
-  // A path far out of every arm's reach drives the arms into their singular, stretched pose.
+  // A path far out of every arm's reach: the arms are driven to their stretched, singular pose
+  // and the loop diverges.
   const Scenario s = load_scenario(scenario_path("paper-sim-sync.yaml"), {"trajectory.offset=[6.0, 6.0]"});
   const SimulationResult result = run_simulation(s, dir.path());
   EXPECT_FALSE(result.ok);

@@ -79,7 +79,9 @@ void ConfigNode::fail(const std::string& expected) const {
   throw ConfigError(file_ + ": " + (path_.empty() ? "(top level)" : path_) + ": " + expected);
 }
 
-bool ConfigNode::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+bool ConfigNode::has(const std::string& key) const {
+  return node_.IsMap() && node_[key] && !node_[key].IsNull();  // `key: ~` means absent
+}
 
 std::optional<ConfigNode> ConfigNode::find(const std::string& key) const {
   if (!node_.IsMap()) fail("expected a mapping of keys to values");
@@ -162,6 +164,37 @@ void ConfigNode::expect_keys(std::initializer_list<const char*> allowed) const {
   }
 }
 
+namespace {
+
+std::size_t list_index(const std::string& key, const std::string& part, std::size_t size) {
+  std::size_t index = 0;
+  try {
+    index = std::stoul(part);
+  } catch (const std::exception&) {
+    throw ConfigError("--set " + key + ": '" + part + "' must be a list index");
+  }
+  if (index >= size) throw ConfigError("--set " + key + ": list index " + part + " out of range");
+  return index;
+}
+
+void assign_at_path(YAML::Node& root, const std::string& key, const std::vector<std::string>& parts,
+                    const YAML::Node& value) {
+  if (!root.IsMap()) throw ConfigError("--set " + key + ": the scenario is not a mapping");
+  // Walk with fresh handles (YAML::Node assignment would alias, not descend).
+  YAML::Node at = root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = at.IsSequence() ? at[list_index(key, parts[i], at.size())] : at[parts[i]];
+    at.reset(next);
+  }
+  if (at.IsSequence()) {
+    at[list_index(key, parts.back(), at.size())] = value;
+  } else {
+    at[parts.back()] = value;
+  }
+}
+
+}  // namespace
+
 void apply_override(YAML::Node& root, const std::string& assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -180,35 +213,10 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
     if (part.empty()) throw ConfigError("--set " + key + ": empty path segment");
     parts.push_back(part);
   }
-  // Walk with fresh handles (YAML::Node assignment would alias, not descend).
-  std::vector<YAML::Node> chain{root};
-  for (size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node at = chain.back();
-    if (at.IsSequence()) {
-      size_t index = 0;
-      try {
-        index = std::stoul(parts[i]);
-      } catch (const std::exception&) {
-        throw ConfigError("--set " + key + ": '" + parts[i] + "' must be a list index");
-      }
-      if (index >= at.size()) throw ConfigError("--set " + key + ": list index " + parts[i] + " out of range");
-      chain.push_back(at[index]);
-    } else {
-      chain.push_back(at[parts[i]]);
-    }
-  }
-  YAML::Node parent = chain.back();
-  if (parent.IsSequence()) {
-    size_t index = 0;
-    try {
-      index = std::stoul(parts.back());
-    } catch (const std::exception&) {
-      throw ConfigError("--set " + key + ": '" + parts.back() + "' must be a list index");
-    }
-    if (index >= parent.size()) throw ConfigError("--set " + key + ": list index out of range");
-    parent[index] = value;
-  } else {
-    parent[parts.back()] = value;
+  try {
+    assign_at_path(root, key, parts, value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set " + key + ": the path does not fit the scenario: " + e.msg);
   }
 }
 

@@ -124,8 +124,11 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
   }
 
   const VecP theta_true = PlanarArmRegressor::true_parameters(model);
-  const auto theta_list = controller_key(own, shared_controller, "theta_hat0");
-  const auto theta_scale = controller_key(own, shared_controller, "theta_hat0_scale");
+  // Theta_hat(0) comes whole from the agent's own controller if it sets either form.
+  const bool own_theta = own && (own->has("theta_hat0") || own->has("theta_hat0_scale"));
+  const std::optional<ConfigNode> theta_source = own_theta ? own : shared_controller;
+  const auto theta_list = theta_source ? theta_source->find("theta_hat0") : std::nullopt;
+  const auto theta_scale = theta_source ? theta_source->find("theta_hat0_scale") : std::nullopt;
   if (theta_list && theta_scale) {
     theta_list->fail("set theta_hat0 or theta_hat0_scale, not both");
   } else if (theta_list) {
@@ -239,7 +242,7 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   else if (law == "eq17") s.law = SyncLaw::kOutput;
   else if (law == "eq25") s.law = SyncLaw::kDelayCompensated;
   else sync["law"].fail("expected none, eq17 or eq25, got '" + law + "'");
-  if (s.law != SyncLaw::kNone) {
+  if (s.law != SyncLaw::kNone || sync.has("Ks")) {
     s.ks = sync["Ks"].number();
     if (s.ks < 0.0) sync["Ks"].fail("expected Ks >= 0");
   }
