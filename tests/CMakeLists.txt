@@ -29,6 +29,12 @@ tasksync_test(runtime_tests
   runtime/paper_claims_test.cpp
   runtime/cli_test.cpp)
 add_dependencies(runtime_tests tasksync)
+tasksync_test(distributed_tests
+  distributed/wire_test.cpp
+  distributed/transport_test.cpp
+  distributed/integration_test.cpp)
+target_link_libraries(distributed_tests PRIVATE tasksync::distributed)
+add_dependencies(distributed_tests tasksync)
 # Its own binary: it replaces the global allocator to count allocations.
 tasksync_test(allocation_tests runtime/allocation_test.cpp)
 

@@ -133,6 +133,7 @@ int run_launcher(const LaunchOptions& o) {
   while (!children[0].done) {
     if (g_signal) {
       signal_all(children, g_signal);  // children shut down cleanly; the coordinator writes a summary
+      if (failed_part.empty()) failed_part = std::string("interrupted by ") + strsignal(g_signal);
       g_signal = 0;
     }
     reap(children);

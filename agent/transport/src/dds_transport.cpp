@@ -152,4 +152,25 @@ int DdsTransport::matched_writers(Channel channel) const {
   return static_cast<int>(status.current_count);
 }
 
+QosSummary DdsTransport::qos(Channel channel, bool reader) const {
+  const dds_entity_t entity = (reader ? e_->readers : e_->writers)[static_cast<int>(channel)];
+  if (entity <= 0) throw std::logic_error("no endpoint on this channel");
+  dds_qos_t* qos = dds_create_qos();
+  check(dds_get_qos(entity, qos), "get_qos");
+  QosSummary out;
+  dds_reliability_kind_t reliability;
+  dds_duration_t blocking;
+  dds_history_kind_t history;
+  int32_t depth = 0;
+  dds_durability_kind_t durability;
+  if (dds_qget_reliability(qos, &reliability, &blocking)) out.reliable = reliability == DDS_RELIABILITY_RELIABLE;
+  if (dds_qget_history(qos, &history, &depth)) {
+    out.keep_all = history == DDS_HISTORY_KEEP_ALL;
+    out.depth = depth;
+  }
+  if (dds_qget_durability(qos, &durability)) out.transient_local = durability == DDS_DURABILITY_TRANSIENT_LOCAL;
+  dds_delete_qos(qos);
+  return out;
+}
+
 }  // namespace tasksync::transport

@@ -27,6 +27,14 @@ inline constexpr int kRealtimeOutputDepth = 64;
 /// The loopback configuration shipped as deploy/cyclonedds/loopback.xml.
 const char* loopback_config();
 
+/// The QoS an endpoint actually carries, read back from DDS (docs/transport.md lists the choices).
+struct QosSummary {
+  bool reliable = false;
+  bool keep_all = false;
+  int depth = 0;  ///< keep-last depth
+  bool transient_local = false;
+};
+
 class DdsTransport final : public Transport {
  public:
   /// @throws std::runtime_error naming the DDS call and its return code.
@@ -38,6 +46,8 @@ class DdsTransport final : public Transport {
   void wait(std::chrono::milliseconds timeout) override;
   int matched_readers(Channel channel) const override;
   int matched_writers(Channel channel) const override;
+  /// QoS of this process's writer (or reader) on `channel`; @throws if it has none.
+  QosSummary qos(Channel channel, bool reader) const;
 
  private:
   struct Entities;

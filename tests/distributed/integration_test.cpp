@@ -1,0 +1,121 @@
+// Real processes over real Cyclone DDS on loopback: `tasksync run` as a user runs it.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <thread>
+
+#include "runtime/run_helpers.hpp"
+
+extern char** environ;
+
+namespace tasksync {
+namespace {
+
+using test::run_tasksync;
+using test::scenario_path;
+
+std::string run_id(const std::string& test) { return "it" + test + std::to_string(getpid()); }
+
+std::string read_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Processes whose command line mentions `needle` (other than this test).
+int processes_mentioning(const std::string& needle) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos || std::stoi(name) == getpid()) continue;
+    std::string cmdline = read_file(entry.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find(needle) != std::string::npos) ++count;
+  }
+  return count;
+}
+
+// DESIGN.md, Time: with the virtual clock a distributed run gives the same numbers as `sim`.
+TEST(Distributed, VirtualClockRunEqualsSim) {
+  const test::TempDir run_dir, sim_dir;
+  const std::string scenario = scenario_path("paper-sim-delay25.yaml") + " --set duration=3";
+  const auto run = run_tasksync("run " + scenario + " --clock virtual --run-id " + run_id("virtual") +
+                                " --out " + run_dir.path().string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  ASSERT_EQ(run_tasksync("sim " + scenario + " --out " + sim_dir.path().string()).status, 0);
+  // The time series, byte for byte, and every summary number (JSON keeps full precision).
+  EXPECT_EQ(read_file(run_dir.path() / "timeseries.csv"), read_file(sim_dir.path() / "timeseries.csv"));
+  nlohmann::json a = test::read_json(run_dir.path() / "summary.json");
+  nlohmann::json b = test::read_json(sim_dir.path() / "summary.json");
+  EXPECT_EQ(a["mode"], "run");
+  EXPECT_EQ(a["status"], "ok");
+  for (const char* key : {"mode", "wall_seconds", "run_id", "telemetry_invalid", "telemetry_dropped"}) {
+    a.erase(key);
+    b.erase(key);
+  }
+  EXPECT_EQ(a, b) << a.dump(1) << "\n---\n" << b.dump(1);
+}
+
+// The core issue's convergence criteria, with looser bounds, over the wall clock.
+TEST(Distributed, RealtimeClockConverges) {
+  const test::TempDir dir;
+  const auto run = run_tasksync("run " + scenario_path("paper-sim-delay25.yaml") + " --clock realtime --run-id " +
+                                run_id("realtime") + " --out " + dir.path().string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const nlohmann::json s = test::read_json(dir.path() / "summary.json");
+  EXPECT_EQ(s["clock"], "realtime");
+  for (const auto& [id, agent] : s["agents"].items()) {
+    EXPECT_LT(agent["tracking_error_final"].get<double>(), 2e-2) << "agent " << id;
+  }
+  for (const auto& pair : s["pairs"]) EXPECT_LT(pair["sync_error_max_after_10s"].get<double>(), 5e-2) << pair;
+  ASSERT_EQ(s["loop"].size(), 4u);
+  for (const auto& [id, loop] : s["loop"].items()) EXPECT_EQ(loop["steps"], 20001) << id;
+  for (const auto& link : s["links"]) {
+    EXPECT_GT(link["received"].get<long>(), 19000) << link;  // best effort, but loopback
+    EXPECT_GE(link["delay_measured_p50"].get<double>(), 0.1) << link;
+  }
+}
+
+TEST(Distributed, InterruptLeavesNoProcessAndAnIncompleteSummary) {
+  const test::TempDir dir;
+  const std::string id = run_id("interrupt");
+  const std::vector<std::string> argv{TASKSYNC_BIN, "run", scenario_path("paper-sim-delay25.yaml"),
+                                      "--clock", "realtime", "--run-id", id, "--out", dir.path().string()};
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  EXPECT_EQ(processes_mentioning(id), 6);  // launcher, coordinator, 4 agents
+  kill(pid, SIGINT);                       // as Ctrl-C, to the launcher
+  int raw = 0;
+  ASSERT_EQ(waitpid(pid, &raw, 0), pid);
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_NE(WEXITSTATUS(raw), 0);
+  EXPECT_EQ(processes_mentioning(id), 0);
+  const nlohmann::json s = test::read_json(dir.path() / "summary.json");
+  EXPECT_EQ(s["status"], "incomplete");
+  EXPECT_LT(s["steps"].get<long>(), 20001);
+  EXPECT_GT(s["steps"].get<long>(), 100);
+}
+
+TEST(Distributed, AgentThatFailsToStartIsNamed) {
+  const test::TempDir dir;
+  // Starts every agent but agent 3.
+  const std::string wrapper = dir.write("wrapper.sh", "#!/bin/sh\ncase \"$*\" in *\"--id 3\"*) exit 7;; esac\nexec \"$@\"\n");
+  std::filesystem::permissions(wrapper, std::filesystem::perms::owner_all);
+  const std::string id = run_id("failstart");
+  const auto run = run_tasksync("run " + scenario_path("paper-sim-delay25.yaml") + " --run-id " + id +
+                                " --agent-wrapper " + wrapper + " --out " + (dir.path() / "out").string());
+  EXPECT_EQ(run.status, 1) << run.output;
+  EXPECT_NE(run.output.find("agent 3 exited with status 7"), std::string::npos) << run.output;
+  EXPECT_EQ(processes_mentioning(id), 0);
+}
+
+}  // namespace
+}  // namespace tasksync
