@@ -56,11 +56,54 @@ void check_size(const VecQ& v, int n, const char* name) {
   }
 }
 
+
+/// Solves M x = b in place for symmetric positive definite M (n <= kMaxDof) by Cholesky,
+/// M = L L^T, with L overwriting the lower triangle of `m`. Eigen's LLT<MatQQ> spends more on
+/// set-up (L1 norm, blocking, out-of-line triangular solves) than on arithmetic at these sizes.
+/// The operations are Eigen's unblocked LLT and triangular solves in Eigen's order, so for
+/// n <= 4 the result is the same to the bit; beyond, the back substitution's dot products are
+/// summed sequentially where Eigen pairs SIMD lanes (a rounding-level difference).
+void cholesky_solve_in_place(MatQQ& m, VecQ& x) {
+  const int n = static_cast<int>(m.rows());
+  for (int k = 0; k < n; ++k) {
+    double pivot = m(k, k);
+    if (k > 0) {
+      double row_squared = m(k, 0) * m(k, 0);
+      for (int j = 1; j < k; ++j) row_squared += m(k, j) * m(k, j);
+      pivot -= row_squared;
+    }
+    pivot = std::sqrt(pivot);  // NaN when M is not positive definite: caught as non-finite
+    m(k, k) = pivot;
+    for (int i = k + 1; i < n; ++i) {
+      if (k > 0) {
+        double dot = m(i, 0) * m(k, 0);
+        for (int j = 1; j < k; ++j) dot += m(i, j) * m(k, j);
+        m(i, k) -= dot;
+      }
+      m(i, k) /= pivot;
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = b, column by column
+    x[i] /= m(i, i);
+    for (int s = i + 1; s < n; ++s) x[s] -= x[i] * m(s, i);
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y, row by row
+    if (i + 1 < n) {
+      double dot = m(i + 1, i) * x[i + 1];
+      for (int j = i + 2; j < n; ++j) dot += m(j, i) * x[j];
+      x[i] -= dot;
+    }
+    x[i] /= m(i, i);
+  }
+}
+
 }  // namespace
 
 VecQ ArmModel::forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) const {
-  const MatQQ m = mass_matrix(q);
-  return m.llt().solve(u - bias_torque(q, qdot));
+  MatQQ m = mass_matrix(q);
+  VecQ acceleration = u - bias_torque(q, qdot);
+  cholesky_solve_in_place(m, acceleration);
+  return acceleration;
 }
 
 PlanarArmModel::PlanarArmModel(std::vector<PlanarLink> links, double gravity)
@@ -152,13 +195,13 @@ MatQQ PlanarArmModel::mass_matrix(const VecQ& q) const {
   const int n = dof();
   const Vec2Array e = link_directions(q);
   MatQQ m = MatQQ::Zero(n, n);
+  Vec2Array p;  // p[c] = P_{k,c}: computed once per (k, c), not once per entry (c, d)
   for (int k = 0; k < n; ++k) {
+    for (int c = 0; c <= k; ++c) p[c] = com_from_joint(links_, e, k, c);
     // Link k moves with joints 0..k; its angular-velocity Jacobian is ones on those joints.
     for (int c = 0; c <= k; ++c) {
-      const Vec2 pc = com_from_joint(links_, e, k, c);
       for (int d = 0; d <= c; ++d) {
-        const double value =
-            links_[k].mass * pc.dot(com_from_joint(links_, e, k, d)) + links_[k].inertia;
+        const double value = links_[k].mass * p[c].dot(p[d]) + links_[k].inertia;
         m(c, d) += value;
         if (d != c) m(d, c) += value;
       }
