@@ -23,6 +23,8 @@ using transport::Channel;
 constexpr std::array<bool, transport::kChannelCount> kAgentWrites{true, true, true};
 constexpr std::array<bool, transport::kChannelCount> kAgentReads{true, false, true};
 constexpr std::int32_t kFifoPriority = 50;
+/// Steps of telemetry per DDS sample: 20 ms of delay to the coordinator's view, 20x fewer samples.
+constexpr int kTelemetryBatch = 20;
 /// How long a real-time agent waits for its neighbours' last samples after its own last step.
 constexpr auto kRealtimeDrainGrace = std::chrono::milliseconds(200);
 
@@ -142,6 +144,7 @@ int run_agent(const ProcessOptions& options, int id) {
       ready.set_run_id(options.run_id);
       const auto bytes = wire::encode_control(ready);
       net.publish(Channel::kControl, id, bytes);
+      net.flush();
       ready_sent = true;
     }
     if (std::chrono::steady_clock::now() > give_up_at) {
@@ -188,6 +191,7 @@ int run_agent(const ProcessOptions& options, int id) {
     if (!realtime) {
       // Virtual clock: wait on the transport for the samples the link model says have arrived.
       give_up_at = deadline_of();
+      if (!node.has_inputs_for(k)) net.flush();  // never wait while holding back own samples
       while (!node.has_inputs_for(k) && !interrupted && !control.stopped) {
         if (std::chrono::steady_clock::now() > give_up_at) {
           fail("step " + std::to_string(k) + ": no neighbour sample for " +
@@ -208,8 +212,14 @@ int run_agent(const ProcessOptions& options, int id) {
     }
     if (!report.ok()) break;
     node.finish_step(k, k == steps, telemetry);
-    net.publish(Channel::kTelemetry, id, wire::encode_step(telemetry, codec));
+    wire::append_step(telemetry, codec);
+    if (wire::batch_size(codec) == kTelemetryBatch || k == steps) {
+      net.publish(Channel::kTelemetry, id, wire::encode_batch(codec));
+      net.flush();
+    }
   }
+  if (wire::batch_size(codec) > 0) net.publish(Channel::kTelemetry, id, wire::encode_batch(codec));
+  net.flush();
 
   // Take what the neighbours still send after our last step, so the link counts are complete:
   // everything, under the virtual clock (reliable); what arrives within a grace period, else.
@@ -245,6 +255,7 @@ int run_agent(const ProcessOptions& options, int id) {
     loop->set_realtime_scheduling(fifo);
   }
   net.publish(Channel::kTelemetry, id, wire::encode_report(report, codec));
+  net.flush();
 
   // Linger until the coordinator says STOP, so reliable data is delivered before we leave.
   give_up_at = deadline_of();

@@ -30,27 +30,38 @@ class TelemetrySink final : public transport::Sink {
         slots_(capacity_ * n_), filled_(capacity_, 0), reports_(n_) {}
 
   void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
-    if (!wire::decode_telemetry(bytes, s_, codec_, step_)) {
+    if (!wire::parse_telemetry(bytes, codec_)) {
       ++invalid;
       return;
     }
     if (codec_.telemetry.has_report()) {
       const wire::AgentReport& r = codec_.telemetry.report();
-      reports_[wire::agent_index(s_, r.agent())] = r;
+      const int index = wire::agent_index(s_, r.agent());
+      if (index < 0) {
+        ++invalid;
+        return;
+      }
+      reports_[index] = r;
       if (!r.ok() && failure.empty()) failure = "agent " + std::to_string(r.agent()) + ": " + r.error();
       return;
     }
-    if (step_.status != StepStatus::kOk && failure.empty()) {
-      failure = "agent " + std::to_string(step_.agent) + ": " + describe(step_.status);
+    for (const wire::StepTelemetry& m : codec_.telemetry.batch().steps()) {
+      if (wire::decode_step(m, s_, step_)) file(step_); else ++invalid;
     }
-    if (step_.step < next_step || step_.step >= next_step + static_cast<long>(capacity_)) {
+  }
+
+  /// Files one agent's step; records every step that is complete, in order.
+  void file(const StepTelemetry& step) {
+    if (step.status != StepStatus::kOk && failure.empty()) {
+      failure = "agent " + std::to_string(step.agent) + ": " + describe(step.status);
+    }
+    if (step.step < next_step || step.step >= next_step + static_cast<long>(capacity_)) {
       ++dropped;
       return;
     }
-    const std::size_t ring = step_.step % capacity_;
-    slots_[ring * n_ + wire::agent_index(s_, step_.agent)] = step_;
+    const std::size_t ring = step.step % capacity_;
+    slots_[ring * n_ + wire::agent_index(s_, step.agent)] = step;
     ++filled_[ring];
-    // Record every step that is now complete, in order.
     for (std::size_t r = next_step % capacity_; filled_[r] == n_; r = next_step % capacity_) {
       recorder_.record(std::span(slots_).subspan(r * n_, n_));
       filled_[r] = 0;
@@ -114,6 +125,7 @@ void publish_control(transport::Transport& net, const std::string& run_id, wire:
   m.set_start_wall_ns(start_wall_ns);
   m.set_reason(reason);
   net.publish(Channel::kControl, 0, wire::encode_control(m));
+  net.flush();
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ transport::DdsOptions dds_options(const ProcessOptions& o, std::array<bool, tran
     d.config = text.str();
   }
   d.realtime_outputs = o.clock == Clock::kRealtime;
+  d.batch_writes = o.clock == Clock::kVirtual;
   d.write = write;
   d.read = read;
   return d;

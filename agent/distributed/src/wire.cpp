@@ -62,12 +62,12 @@ bool decode_output(std::span<const std::uint8_t> bytes, int task_dim, Codec& cod
   return true;
 }
 
-std::span<const std::uint8_t> encode_step(const tasksync::StepTelemetry& s, Codec& codec) {
-  tasksync::wire::StepTelemetry& m = *codec.telemetry.mutable_step();
+void append_step(const tasksync::StepTelemetry& s, Codec& codec) {
+  wire::StepTelemetry& m = *codec.telemetry.mutable_batch()->add_steps();
   m.set_agent(s.agent);
   m.set_step(s.step);
   m.set_t(s.t);
-  m.set_status(static_cast<tasksync::wire::StepStatus>(s.status));
+  m.set_status(static_cast<wire::StepStatus>(s.status));
   put(s.x, m.mutable_x());
   put(s.xd, m.mutable_xd());
   put(s.r, m.mutable_r());
@@ -76,23 +76,32 @@ std::span<const std::uint8_t> encode_step(const tasksync::StepTelemetry& s, Code
   put(s.jt_tau, m.mutable_jt_tau());
   put(s.theta_hat, m.mutable_theta_hat());
   m.set_det_jjt(s.det_jjt);
-  return serialize(codec.telemetry, codec);
+}
+
+int batch_size(const Codec& codec) {
+  return codec.telemetry.has_batch() ? codec.telemetry.batch().steps_size() : 0;
+}
+
+std::span<const std::uint8_t> encode_batch(Codec& codec) {
+  const auto bytes = serialize(codec.telemetry, codec);
+  codec.telemetry.mutable_batch()->mutable_steps()->Clear();  // keeps the elements for reuse
+  return bytes;
 }
 
 std::span<const std::uint8_t> encode_report(const AgentReport& report, Codec& codec) {
-  *codec.telemetry.mutable_report() = report;
-  return serialize(codec.telemetry, codec);
+  Telemetry message;
+  *message.mutable_report() = report;
+  return serialize(message, codec);
 }
 
-bool decode_telemetry(std::span<const std::uint8_t> bytes, const Scenario& scenario, Codec& codec,
-                      tasksync::StepTelemetry& out) {
-  Telemetry& t = codec.telemetry;
-  if (!t.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) return false;
-  if (t.has_report()) return agent_index(scenario, t.report().agent()) >= 0;
-  if (!t.has_step()) return false;
-  const tasksync::wire::StepTelemetry& m = t.step();
+bool parse_telemetry(std::span<const std::uint8_t> bytes, Codec& codec) {
+  return codec.telemetry.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) &&
+         (codec.telemetry.has_batch() || codec.telemetry.has_report());
+}
+
+bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, tasksync::StepTelemetry& out) {
   const int index = agent_index(scenario, m.agent());
-  if (index < 0) return false;
+  if (index < 0 || m.step() > static_cast<std::uint64_t>(scenario.steps())) return false;
   const int m_dim = scenario.trajectory.dim();
   const int n = static_cast<int>(scenario.agents[index].links.size());
   const int p = static_cast<int>(scenario.agents[index].theta_hat0.size());
@@ -101,7 +110,6 @@ bool decode_telemetry(std::span<const std::uint8_t> bytes, const Scenario& scena
         get(m.theta_hat(), p, out.theta_hat))) {
     return false;
   }
-  if (m.step() > static_cast<std::uint64_t>(scenario.steps())) return false;
   out.agent = static_cast<int>(m.agent());
   out.step = static_cast<long>(m.step());
   out.t = m.t();

@@ -62,6 +62,7 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
     if (domain >= 0) e_->domain = domain;
     else if (domain != DDS_RETCODE_PRECONDITION_NOT_MET) check(domain, "create_domain");
   }
+  dds_write_set_batch(o.batch_writes);
   try {
     e_->participant = check(dds_create_participant(o.domain, nullptr, nullptr), "create_participant");
     e_->waitset = check(dds_create_waitset(e_->participant), "create_waitset");
@@ -109,6 +110,12 @@ void DdsTransport::publish(Channel channel, std::uint32_t key, std::span<const s
   message.payload._length = message.payload._maximum = static_cast<std::uint32_t>(bytes.size());
   message.payload._release = false;
   check(dds_write(writer, &message), "write");
+}
+
+void DdsTransport::flush() {
+  for (const dds_entity_t writer : e_->writers) {
+    if (writer > 0) dds_write_flush(writer);
+  }
 }
 
 int DdsTransport::take(Channel channel, Sink& sink) {

@@ -25,12 +25,18 @@ std::span<const std::uint8_t> encode_output(const OutputSample& sample, std::int
 bool decode_output(std::span<const std::uint8_t> bytes, int task_dim, Codec& codec, OutputSample& out,
                    std::int64_t* wall_send_ns = nullptr);
 
-std::span<const std::uint8_t> encode_step(const tasksync::StepTelemetry& step, Codec& codec);
+/// Appends one step to the telemetry batch being built in `codec`.
+void append_step(const tasksync::StepTelemetry& step, Codec& codec);
+/// Steps appended since the last encode_batch().
+int batch_size(const Codec& codec);
+/// Serializes the batch and starts a new one.
+std::span<const std::uint8_t> encode_batch(Codec& codec);
 std::span<const std::uint8_t> encode_report(const AgentReport& report, Codec& codec);
-/// Parses Telemetry; for a step, `step` is filled and checked against the scenario's agent.
-/// @return false when the bytes do not parse or a step does not fit the scenario.
-bool decode_telemetry(std::span<const std::uint8_t> bytes, const Scenario& scenario, Codec& codec,
-                      tasksync::StepTelemetry& step);
+/// Parses Telemetry into codec.telemetry (a batch or a report). @return false if it does not parse.
+bool parse_telemetry(std::span<const std::uint8_t> bytes, Codec& codec);
+/// Copies one step of a parsed batch, checked against the scenario's agent (sizes, finite numbers,
+/// step range). @return false when it does not fit.
+bool decode_step(const wire::StepTelemetry& message, const Scenario& scenario, tasksync::StepTelemetry& out);
 
 std::vector<std::uint8_t> encode_control(const RunControl& control);
 bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control);

@@ -17,6 +17,9 @@ struct DdsOptions {
   std::string config;
   /// Output topic QoS: best-effort keep-last (real-time clock) or reliable keep-all (virtual).
   bool realtime_outputs = false;
+  /// Hold writes until flush() and pack them into fewer packets (Cyclone's WriteBatch, which is
+  /// process-wide): for the virtual clock, where throughput matters and latency does not.
+  bool batch_writes = false;
   std::array<bool, kChannelCount> write{};  ///< channels this process publishes on
   std::array<bool, kChannelCount> read{};   ///< channels this process subscribes to
 };
@@ -42,6 +45,7 @@ class DdsTransport final : public Transport {
   ~DdsTransport() override;
 
   void publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;
+  void flush() override;
   int take(Channel channel, Sink& sink) override;
   void wait(std::chrono::milliseconds timeout) override;
   int matched_readers(Channel channel) const override;

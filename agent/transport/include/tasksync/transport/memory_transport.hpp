@@ -30,6 +30,7 @@ class MemoryTransport final : public Transport {
 
   void publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;
   int take(Channel channel, Sink& sink) override;
+  void flush() override {}
   void wait(std::chrono::milliseconds) override {}
   int matched_readers(Channel) const override;
   int matched_writers(Channel) const override;

@@ -28,6 +28,8 @@ class Transport {
   virtual ~Transport() = default;
   /// Sends one message. @throws std::runtime_error when the transport fails.
   virtual void publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) = 0;
+  /// Sends what publish() may have held back (write batching); a no-op when nothing is held.
+  virtual void flush() = 0;
   /// Hands every message received on `channel` since the last call to `sink`; returns the count.
   virtual int take(Channel channel, Sink& sink) = 0;
   /// Blocks until a message may be waiting on a read channel, or until `timeout`.
