@@ -28,26 +28,37 @@ constexpr int kTelemetryBatch = 20;
 /// How long a real-time agent waits for its neighbours' last samples after its own last step.
 constexpr auto kRealtimeDrainGrace = std::chrono::milliseconds(200);
 
-/// Files decoded neighbour outputs into the node; counts what does not decode, per sender.
+/// Files decoded neighbour outputs into the node. Per incoming link it counts what does not
+/// decode and measures the latency from the sender's publish to this take (CLOCK_REALTIME; it
+/// includes the wait for this agent's next take).
 class OutputSink final : public transport::Sink {
  public:
-  OutputSink(AgentNode& node, int task_dim, std::vector<long>& invalid_by_slot)
-      : node_(node), task_dim_(task_dim), invalid_(invalid_by_slot) {}
+  OutputSink(AgentNode& node, int task_dim)
+      : invalid(node.incoming_links().size(), 0), latency(node.incoming_links().size()), node_(node),
+        task_dim_(task_dim) {}
+
   void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
-    if (wire::decode_output(bytes, task_dim_, codec_, sample_) && static_cast<std::uint32_t>(sample_.sender) == key) {
-      node_.receive(sample_);
+    int slot = -1;
+    for (std::size_t s = 0; s < invalid.size(); ++s) {
+      if (node_.sender_id(static_cast<int>(s)) == static_cast<int>(key)) slot = static_cast<int>(s);
+    }
+    if (slot < 0) return;  // not a neighbour of this agent
+    std::int64_t wall_send_ns = 0;
+    if (!wire::decode_output(bytes, task_dim_, codec_, sample_, &wall_send_ns) ||
+        static_cast<std::uint32_t>(sample_.sender) != key) {
+      ++invalid[slot];
       return;
     }
-    const auto& links = node_.incoming_links();
-    for (std::size_t slot = 0; slot < links.size(); ++slot) {
-      if (node_.sender_id(static_cast<int>(slot)) == static_cast<int>(key)) ++invalid_[slot];
-    }
+    latency[slot].add(static_cast<double>(realtime_ns() - wall_send_ns) * 1e-9);
+    node_.receive(sample_);
   }
+
+  std::vector<long> invalid;
+  std::vector<netem::DelayStatistics> latency;
 
  private:
   AgentNode& node_;
   int task_dim_;
-  std::vector<long>& invalid_;
   wire::Codec codec_;
   OutputSample sample_;
 };
@@ -114,8 +125,7 @@ int run_agent(const ProcessOptions& options, int id) {
 
   transport::DdsTransport net(dds_options(options, kAgentWrites, kAgentReads));
   AgentNode node(scenario, index);
-  std::vector<long> invalid(node.incoming_links().size(), 0);
-  OutputSink outputs(node, scenario.trajectory.dim(), invalid);
+  OutputSink outputs(node, scenario.trajectory.dim());
   ControlSink control(options.run_id);
   wire::Codec codec;
   wire::AgentReport report;
@@ -240,7 +250,10 @@ int run_agent(const ProcessOptions& options, int id) {
     link->set_received(r.counts.received);
     link->set_late_dropped(r.counts.late_dropped);
     link->set_duplicates(r.counts.duplicates);
-    link->set_invalid(invalid[slot]);
+    link->set_invalid(outputs.invalid[slot]);
+    link->set_latency_p50(outputs.latency[slot].quantile(0.5));
+    link->set_latency_p99(outputs.latency[slot].quantile(0.99));
+    link->set_latency_max(outputs.latency[slot].max());
     link->set_delay_p50(r.delay_p50);
     link->set_delay_p99(r.delay_p99);
     link->set_delay_max(r.delay_max);

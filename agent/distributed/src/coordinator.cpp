@@ -209,6 +209,9 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
         r.delay_p50 = l.delay_p50();
         r.delay_p99 = l.delay_p99();
         r.delay_max = l.delay_max();
+        r.latency_p50 = l.latency_p50();
+        r.latency_p99 = l.latency_p99();
+        r.latency_max = l.latency_max();
         recorder.set_link_result(static_cast<int>(k), r);
       }
     }

@@ -28,6 +28,8 @@ struct LinkCounts {
 struct LinkResult {
   LinkCounts counts;
   double delay_p50 = -1, delay_p99 = -1, delay_max = -1;  ///< [s]; negative: no sample
+  /// Transport latency publish -> take [s]; negative: not measured (in-process runs).
+  double latency_p50 = -1, latency_p99 = -1, latency_max = -1;
 };
 
 class RunMetrics {
