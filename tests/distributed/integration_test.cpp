@@ -57,6 +57,15 @@ TEST(Distributed, VirtualClockRunEqualsSim) {
     a.erase(key);
     b.erase(key);
   }
+  for (auto& link : a["links"]) {  // wall-clock measurements: null in sim
+    for (const char* key : {"network_latency_p50", "network_latency_p99", "network_latency_max"}) link.erase(key);
+  }
+  for (auto& link : b["links"]) {
+    for (const char* key : {"network_latency_p50", "network_latency_p99", "network_latency_max"}) {
+      EXPECT_TRUE(link[key].is_null());
+      link.erase(key);
+    }
+  }
   EXPECT_EQ(a, b) << a.dump(1) << "\n---\n" << b.dump(1);
 }
 

@@ -1,0 +1,7 @@
+# Google Benchmark micro-benchmarks of the control step (docs/performance.md). Built with the
+# tests but not registered with CTest: timings are run and read by deploy/bench.sh.
+add_executable(tasksync_bench step_bench.cpp)
+target_link_libraries(tasksync_bench PRIVATE tasksync::runtime benchmark::benchmark)
+# Scenario folder for the Table I arms; the TASKSYNC_SCENARIOS environment variable overrides it.
+target_compile_definitions(tasksync_bench
+  PRIVATE TASKSYNC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
