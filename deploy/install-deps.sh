@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev liborocos-kdl-dev libboost-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libprotobuf-dev protobuf-compiler cyclonedds-dev cyclonedds-tools
   libgtest-dev libbenchmark-dev
+  python3-matplotlib
 )
 
 missing=()

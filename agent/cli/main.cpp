@@ -1,6 +1,8 @@
 // tasksync: one binary, subcommands as DESIGN.md's contract lists them.
 // Exit status: 0 done; 1 the run failed; 2 bad input (config, arguments).
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -14,6 +16,8 @@
 #include "tasksync/runtime/config_node.hpp"
 #include "tasksync/runtime/scenario.hpp"
 #include "tasksync/runtime/simulator.hpp"
+
+extern char** environ;
 
 namespace {
 
@@ -81,6 +85,39 @@ int launch(tasksync::LaunchOptions options) {
   return status;
 }
 
+/// `tasksync report DIR [DIR2]`: the figures, by the matplotlib script shipped in agent/report.
+int report(const std::vector<std::string>& dirs) {
+  for (const std::string& dir : dirs) {
+    if (!std::filesystem::exists(std::filesystem::path(dir) / "summary.json") ||
+        !std::filesystem::exists(std::filesystem::path(dir) / "timeseries.csv")) {
+      throw tasksync::ConfigError(dir + ": expected a run directory with summary.json and timeseries.csv");
+    }
+  }
+  const char* python_env = std::getenv("TASKSYNC_PYTHON");
+  // Debian's interpreter, where python3-matplotlib installs, unless told otherwise.
+  const std::string python = python_env ? python_env : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const char* script_env = std::getenv("TASKSYNC_REPORT_SCRIPT");
+  const std::string script = script_env ? script_env : TASKSYNC_REPORT_SCRIPT;
+  auto run_child = [](const std::vector<std::string>& argv) {
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    pid_t pid = -1;
+    if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
+    int raw = 0;
+    waitpid(pid, &raw, 0);
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  };
+  if (run_child({python, "-c", "import matplotlib, numpy"}) != 0) {
+    std::fprintf(stderr, "tasksync report: needs matplotlib for %s: apt-get install python3-matplotlib\n",
+                 python.c_str());
+    return kExitFailed;
+  }
+  std::vector<std::string> argv{python, script};
+  argv.insert(argv.end(), dirs.begin(), dirs.end());
+  return run_child(argv) == 0 ? 0 : kExitFailed;
+}
+
 int simulate(const std::string& file, const std::vector<std::string>& overrides, std::string out) {
   const tasksync::Scenario s = tasksync::load_scenario(file, overrides);
   for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -117,6 +154,12 @@ int main(int argc, char** argv) {
   CLI::App* chk = app.add_subcommand("check", "validate a scenario and print its links");
   chk->add_option("scenario", scenario, "scenario YAML file")->required();
   chk->add_option("--set", overrides, "override a scenario key: key.path=value (repeatable)");
+
+  std::vector<std::string> report_dirs;
+  CLI::App* rep = app.add_subcommand("report", "figures and index.html of a run; a second run overlays its errors");
+  rep->add_option("dirs", report_dirs, "run directory, and optionally a second one to compare")
+      ->required()
+      ->expected(1, 2);
 
   // The distributed pieces share these options.
   tasksync::ProcessOptions process;
@@ -158,6 +201,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return simulate(scenario, overrides, out);
     if (*chk) return check(scenario, overrides);
+    if (*rep) return report(report_dirs);
     process.clock = clock == "realtime" ? tasksync::Clock::kRealtime : tasksync::Clock::kVirtual;
     process.timeout = std::chrono::seconds(timeout_s);
     if (*run) {

@@ -16,6 +16,29 @@ nlohmann::json number_or_null(double value) {
 nlohmann::json rms_or_null(double sq_sum, long count) {
   return count > 0 ? nlohmann::json(std::sqrt(sq_sum / count)) : nlohmann::json(nullptr);
 }
+/// The sub-task as configured (joints 1-based, as in the scenario file), for figures.
+nlohmann::json subtask_json(const Subtask& s) {
+  switch (s.kind) {
+    case Subtask::Kind::kNone: return {{"type", "none"}};
+    case Subtask::Kind::kManipulability: return {{"type", "manipulability"}, {"gain", s.gain}};
+    case Subtask::Kind::kJointCentering: {
+      std::vector<int> joints;
+      for (int j : s.joints) joints.push_back(j + 1);
+      return {{"type", "joint_centering"}, {"gain", s.gain}, {"joints", joints}, {"targets", s.targets}};
+    }
+  }
+  return nullptr;
+}
+
+/// T(t) = offset + sum a sin(omega t + phase), as configured.
+nlohmann::json delay_model_json(const netem::DelayModel& d) {
+  nlohmann::json terms = nlohmann::json::array();
+  for (const netem::SinusoidTerm& t : d.terms()) {
+    terms.push_back({{"amplitude", t.amplitude}, {"omega", t.omega}, {"phase", t.phase}});
+  }
+  return {{"offset", d.offset()}, {"terms", terms}};
+}
+
 }  // namespace
 
 RunMetrics::RunMetrics(const Scenario& scenario) : scenario_(scenario) {
@@ -86,6 +109,7 @@ nlohmann::json RunMetrics::summary() const {
         {"q_final", std::vector<double>(a.q_final.data(), a.q_final.data() + a.q_final.size())},
         {"det_JJt_initial", a.det_initial},
         {"det_JJt_final", a.det_final},
+        {"subtask", subtask_json(scenario_.agents[i].gains.subtask)},
     };
   }
   nlohmann::json pairs = nlohmann::json::array();
@@ -97,10 +121,12 @@ nlohmann::json RunMetrics::summary() const {
                      {"sync_error_max_after_10s", number_or_null(p.max_after_10)}});
   }
   nlohmann::json links = nlohmann::json::array();
-  for (const LinkTrack& l : links_) {
+  for (std::size_t k = 0; k < links_.size(); ++k) {
+    const LinkTrack& l = links_[k];
     links.push_back({{"from", agents_[l.from].id},
                      {"to", agents_[l.to].id},
                      {"delay_configured_mean", l.configured_mean},
+                     {"delay_model", delay_model_json(scenario_.links[k].delay)},
                      {"delay_measured_p50", number_or_null(l.result.delay_p50)},
                      {"delay_measured_p99", number_or_null(l.result.delay_p99)},
                      {"delay_measured_max", number_or_null(l.result.delay_max)},
