@@ -40,6 +40,8 @@ DdsOptions endpoint(const std::string& run_id, bool realtime, bool write, bool r
   DdsOptions o;
   o.run_id = run_id;
   o.realtime_outputs = realtime;
+  o.output_sender = 5;
+  o.output_subscriptions = {5};
   for (int c = 0; c < kChannelCount; ++c) {
     o.write[c] = write;
     o.read[c] = read;

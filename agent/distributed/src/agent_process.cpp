@@ -115,7 +115,6 @@ int run_agent(const ProcessOptions& options, int id) {
   const Scenario scenario = load_scenario(options.scenario_file, options.overrides);
   const int index = wire::agent_index(scenario, id);
   if (index < 0) throw ConfigError(options.scenario_file + ": agents: no agent has id " + std::to_string(id));
-  const int n_agents = static_cast<int>(scenario.agents.size());
   const std::string name = "agent " + std::to_string(id);
 
   boost::asio::io_context io;
@@ -123,8 +122,15 @@ int run_agent(const ProcessOptions& options, int id) {
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code& ec, int) { interrupted = !ec; });
 
-  transport::DdsTransport net(dds_options(options, kAgentWrites, kAgentReads));
   AgentNode node(scenario, index);
+  transport::DdsOptions dds = dds_options(options, kAgentWrites, kAgentReads);
+  dds.output_sender = id;
+  for (std::size_t slot = 0; slot < node.incoming_links().size(); ++slot) {
+    dds.output_subscriptions.push_back(node.sender_id(static_cast<int>(slot)));
+  }
+  int out_degree = 0;
+  for (const LinkSpec& link : scenario.links) out_degree += link.from == index ? 1 : 0;
+  transport::DdsTransport net(dds);
   OutputSink outputs(node, scenario.trajectory.dim());
   ControlSink control(options.run_id);
   wire::Codec codec;
@@ -146,8 +152,9 @@ int run_agent(const ProcessOptions& options, int id) {
   while (!control.started && !interrupted && !control.stopped) {
     io.poll();
     net.take(Channel::kControl, control);
-    if (!ready_sent && net.matched_writers(Channel::kOutput) >= n_agents &&
-        net.matched_readers(Channel::kOutput) >= n_agents && net.matched_readers(Channel::kTelemetry) >= 1) {
+    const int in_degree = static_cast<int>(node.incoming_links().size());
+    if (!ready_sent && net.matched_writers(Channel::kOutput) >= in_degree &&
+        net.matched_readers(Channel::kOutput) >= out_degree && net.matched_readers(Channel::kTelemetry) >= 1) {
       wire::RunControl ready;
       ready.set_kind(wire::RunControl::READY);
       ready.set_agent(id);
@@ -158,9 +165,10 @@ int run_agent(const ProcessOptions& options, int id) {
       ready_sent = true;
     }
     if (std::chrono::steady_clock::now() > give_up_at) {
-      fail(ready_sent ? "no START from the coordinator" : "discovery incomplete: matched " +
-                        std::to_string(net.matched_writers(Channel::kOutput)) + " of " +
-                        std::to_string(n_agents) + " agents' outputs");
+      fail(ready_sent ? "no START from the coordinator"
+                      : "discovery incomplete: matched " + std::to_string(net.matched_writers(Channel::kOutput)) +
+                            " of " + std::to_string(node.incoming_links().size()) + " neighbours' outputs, " +
+                            std::to_string(net.matched_readers(Channel::kTelemetry)) + " coordinator");
       return 1;
     }
     net.wait(std::chrono::milliseconds(20));

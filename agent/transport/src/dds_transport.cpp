@@ -49,7 +49,7 @@ struct DdsTransport::Entities {
   dds_entity_t participant = 0;
   dds_entity_t waitset = 0;
   std::array<dds_entity_t, kChannelCount> writers{};
-  std::array<dds_entity_t, kChannelCount> readers{};
+  std::array<std::vector<dds_entity_t>, kChannelCount> readers;  ///< outputs: one per sender
 };
 
 DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>()) {
@@ -66,26 +66,35 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
   try {
     e_->participant = check(dds_create_participant(o.domain, nullptr, nullptr), "create_participant");
     e_->waitset = check(dds_create_waitset(e_->participant), "create_waitset");
+    const std::string prefix = "tasksync_" + o.run_id + "_";
+    auto topic_named = [&](const std::string& name) {
+      return check(dds_create_topic(e_->participant, &tasksync_Envelope_desc, (prefix + name).c_str(), nullptr, nullptr),
+                   "create_topic");
+    };
     for (int c = 0; c < kChannelCount; ++c) {
-      if (!o.write[c] && !o.read[c]) continue;
-      const std::string name = "tasksync_" + o.run_id + "_" + channel_name(c);
-      const dds_entity_t topic =
-          check(dds_create_topic(e_->participant, &tasksync_Envelope_desc, name.c_str(), nullptr, nullptr),
-                "create_topic");
+      const bool output = c == static_cast<int>(Channel::kOutput);
       if (o.write[c]) {
+        const dds_entity_t topic =
+            topic_named(output ? "output_" + std::to_string(o.output_sender) : channel_name(c));
         dds_qos_t* qos = channel_qos(c, o.realtime_outputs, false);
         e_->writers[c] = dds_create_writer(e_->participant, topic, qos, nullptr);
         dds_delete_qos(qos);
         check(e_->writers[c], "create_writer");
-        check(dds_set_status_mask(e_->writers[c], DDS_PUBLICATION_MATCHED_STATUS), "set_status_mask");
       }
-      if (o.read[c]) {
+      if (!o.read[c]) continue;
+      std::vector<std::string> names;
+      if (output) {
+        for (std::uint32_t sender : o.output_subscriptions) names.push_back("output_" + std::to_string(sender));
+      } else {
+        names.push_back(channel_name(c));
+      }
+      for (const std::string& name : names) {
         dds_qos_t* qos = channel_qos(c, o.realtime_outputs, true);
-        e_->readers[c] = dds_create_reader(e_->participant, topic, qos, nullptr);
+        const dds_entity_t reader = dds_create_reader(e_->participant, topic_named(name), qos, nullptr);
         dds_delete_qos(qos);
-        check(e_->readers[c], "create_reader");
-        const dds_entity_t condition = check(dds_create_readcondition(e_->readers[c], DDS_ANY_STATE),
-                                             "create_readcondition");
+        check(reader, "create_reader");
+        e_->readers[c].push_back(reader);
+        const dds_entity_t condition = check(dds_create_readcondition(reader, DDS_ANY_STATE), "create_readcondition");
         check(dds_waitset_attach(e_->waitset, condition, c), "waitset_attach");
       }
     }
@@ -119,23 +128,23 @@ void DdsTransport::flush() {
 }
 
 int DdsTransport::take(Channel channel, Sink& sink) {
-  const dds_entity_t reader = e_->readers[static_cast<int>(channel)];
-  if (reader <= 0) throw std::logic_error("take on a channel this transport does not read");
   constexpr int kBatch = 64;
   int total = 0;
-  for (;;) {
-    void* samples[kBatch] = {nullptr};  // loaned by Cyclone
-    dds_sample_info_t infos[kBatch];
-    const int n = check(dds_take(reader, samples, infos, kBatch, kBatch), "take");
-    for (int i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto* message = static_cast<const tasksync_Envelope*>(samples[i]);
-      sink.on_message(message->key, {message->payload._buffer, message->payload._length});
-      ++total;
+  for (const dds_entity_t reader : e_->readers[static_cast<int>(channel)]) {
+    for (int n = kBatch; n == kBatch;) {
+      void* samples[kBatch] = {nullptr};  // loaned by Cyclone
+      dds_sample_info_t infos[kBatch];
+      n = check(dds_take(reader, samples, infos, kBatch, kBatch), "take");
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        const auto* message = static_cast<const tasksync_Envelope*>(samples[i]);
+        sink.on_message(message->key, {message->payload._buffer, message->payload._length});
+        ++total;
+      }
+      if (n > 0) dds_return_loan(reader, samples, n);
     }
-    if (n > 0) dds_return_loan(reader, samples, n);
-    if (n < kBatch) return total;
   }
+  return total;
 }
 
 void DdsTransport::wait(std::chrono::milliseconds timeout) {
@@ -152,15 +161,18 @@ int DdsTransport::matched_readers(Channel channel) const {
 }
 
 int DdsTransport::matched_writers(Channel channel) const {
-  const dds_entity_t reader = e_->readers[static_cast<int>(channel)];
-  if (reader <= 0) return 0;
-  dds_subscription_matched_status_t status;
-  check(dds_get_subscription_matched_status(reader, &status), "get_subscription_matched_status");
-  return static_cast<int>(status.current_count);
+  int total = 0;
+  for (const dds_entity_t reader : e_->readers[static_cast<int>(channel)]) {
+    dds_subscription_matched_status_t status;
+    check(dds_get_subscription_matched_status(reader, &status), "get_subscription_matched_status");
+    total += static_cast<int>(status.current_count);
+  }
+  return total;
 }
 
 QosSummary DdsTransport::qos(Channel channel, bool reader) const {
-  const dds_entity_t entity = (reader ? e_->readers : e_->writers)[static_cast<int>(channel)];
+  const auto& readers = e_->readers[static_cast<int>(channel)];
+  const dds_entity_t entity = reader ? (readers.empty() ? 0 : readers.front()) : e_->writers[static_cast<int>(channel)];
   if (entity <= 0) throw std::logic_error("no endpoint on this channel");
   dds_qos_t* qos = dds_create_qos();
   check(dds_get_qos(entity, qos), "get_qos");

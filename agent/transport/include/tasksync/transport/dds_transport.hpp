@@ -5,6 +5,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "tasksync/transport/transport.hpp"
 
@@ -22,6 +23,11 @@ struct DdsOptions {
   bool batch_writes = false;
   std::array<bool, kChannelCount> write{};  ///< channels this process publishes on
   std::array<bool, kChannelCount> read{};   ///< channels this process subscribes to
+  /// Outputs travel on one topic per sender (`..._output_<id>`), so a receiver gets its
+  /// neighbours' samples only: the id this process publishes outputs as, and the senders it
+  /// subscribes to.
+  std::uint32_t output_sender = 0;
+  std::vector<std::uint32_t> output_subscriptions;
 };
 
 /// Depth of the real-time output readers' keep-last history [samples].
