@@ -60,8 +60,8 @@ int check(const std::string& file, const std::vector<std::string>& overrides) {
               tasksync::to_string(s.law).c_str(), s.steps(), s.dt);
   for (const tasksync::LinkSpec& l : s.links) {
     std::printf("  link %d->%d: delay in [%.3f, %.3f] s, mean %.3f s, max dT/dt %.3f, d %.3f\n",
-                s.agents[l.from].id, s.agents[l.to].id, l.delay.lower_bound(), l.delay.upper_bound(),
-                l.delay.mean(), l.delay.rate_bound(), l.d);
+                s.agents[l.from].id, s.agents[l.to].id, l.delay().lower_bound(), l.delay().upper_bound(),
+                l.delay().mean(), l.delay().rate_bound(), l.d);
   }
   for (const std::string& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
   return 0;

@@ -262,6 +262,10 @@ int run_agent(const ProcessOptions& options, int id) {
     link->set_latency_p50(outputs.latency[slot].quantile(0.5));
     link->set_latency_p99(outputs.latency[slot].quantile(0.99));
     link->set_latency_max(outputs.latency[slot].max());
+    link->set_effective_p50(r.effective_p50);
+    link->set_effective_max(r.effective_max);
+    link->set_effective_rate_max(r.effective_rate_max);
+    link->set_gaps(r.gaps);
     link->set_delay_p50(r.delay_p50);
     link->set_delay_p99(r.delay_p99);
     link->set_delay_max(r.delay_max);

@@ -212,6 +212,10 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
         r.latency_p50 = l.latency_p50();
         r.latency_p99 = l.latency_p99();
         r.latency_max = l.latency_max();
+        r.effective_p50 = l.effective_p50();
+        r.effective_max = l.effective_max();
+        r.effective_rate_max = l.effective_rate_max();
+        r.gaps = static_cast<long>(l.gaps());
         recorder.set_link_result(static_cast<int>(k), r);
       }
     }

@@ -76,6 +76,7 @@ void append_step(const tasksync::StepTelemetry& s, Codec& codec) {
   put(s.jt_tau, m.mutable_jt_tau());
   put(s.theta_hat, m.mutable_theta_hat());
   m.set_det_jjt(s.det_jjt);
+  put(s.effective_delay, m.mutable_effective_delay());
 }
 
 int batch_size(const Codec& codec) {
@@ -115,6 +116,12 @@ bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, tasksyn
   out.t = m.t();
   out.status = static_cast<tasksync::StepStatus>(m.status());
   out.det_jjt = m.det_jjt();
+  // One per incoming link; NaN marks a gap, so only the count is checked.
+  int incoming = 0;
+  for (const LinkSpec& link : scenario.links) incoming += link.to == index ? 1 : 0;
+  if (m.effective_delay_size() != incoming) return false;
+  out.effective_delay.resize(incoming);
+  for (int k = 0; k < incoming; ++k) out.effective_delay[k] = m.effective_delay(k);
   return true;
 }
 

@@ -53,7 +53,7 @@ RunMetrics::RunMetrics(const Scenario& scenario) : scenario_(scenario) {
   for (size_t l = 0; l < links_.size(); ++l) {
     links_[l].from = scenario.links[l].from;
     links_[l].to = scenario.links[l].to;
-    links_[l].configured_mean = scenario.links[l].delay.mean();
+    links_[l].configured_mean = scenario.links[l].delay().mean();
   }
 }
 
@@ -126,13 +126,18 @@ nlohmann::json RunMetrics::summary() const {
     links.push_back({{"from", agents_[l.from].id},
                      {"to", agents_[l.to].id},
                      {"delay_configured_mean", l.configured_mean},
-                     {"delay_model", delay_model_json(scenario_.links[k].delay)},
+                     {"delay_model", delay_model_json(scenario_.links[k].delay())},
                      {"delay_measured_p50", number_or_null(l.result.delay_p50)},
                      {"delay_measured_p99", number_or_null(l.result.delay_p99)},
                      {"delay_measured_max", number_or_null(l.result.delay_max)},
                      {"network_latency_p50", number_or_null(l.result.latency_p50)},
                      {"network_latency_p99", number_or_null(l.result.latency_p99)},
                      {"network_latency_max", number_or_null(l.result.latency_max)},
+                     {"effective_delay_p50", number_or_null(l.result.effective_p50)},
+                     {"effective_delay_max", number_or_null(l.result.effective_max)},
+                     {"effective_delay_rate_max", l.result.effective_rate_max},
+                     {"eq22_holds", l.result.effective_rate_max < 1.0},
+                     {"gaps", l.result.gaps},
                      {"sent", l.result.counts.sent},
                      {"received", l.result.counts.received},
                      {"lost", l.result.counts.lost},

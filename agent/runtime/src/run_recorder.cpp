@@ -1,5 +1,7 @@
 #include "tasksync/runtime/run_recorder.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 
 namespace tasksync {
@@ -29,7 +31,15 @@ RunRecorder::RunRecorder(const Scenario& scenario, const std::filesystem::path& 
       metrics_(scenario),
       csv_(created(out_dir, "timeseries.csv"), scenario.trajectory.dim(), max_dof(scenario),
            max_parameters(scenario)),
-      samples_(scenario.agents.size()) {}
+      links_csv_(std::fopen((out_dir / "links.csv").string().c_str(), "w")),
+      samples_(scenario.agents.size()) {
+  if (!links_csv_) throw std::runtime_error((out_dir / "links.csv").string() + ": cannot create the file");
+  std::fprintf(links_csv_, "t,from,to,delay_configured,delay_effective\n");
+}
+
+RunRecorder::~RunRecorder() {
+  if (links_csv_) std::fclose(links_csv_);
+}
 
 void RunRecorder::record(std::span<const StepTelemetry> agents) {
   const long k = agents.front().step;
@@ -37,7 +47,22 @@ void RunRecorder::record(std::span<const StepTelemetry> agents) {
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const StepTelemetry& a = agents[i];
     samples_[i] = {a.x, a.q, a.det_jjt};
-    if (row) csv_.write({a.t, a.agent, a.x, a.xd, a.q, a.det_jjt, a.r, a.jt_tau, a.theta_hat});
+    if (!row) continue;
+    csv_.write({a.t, a.agent, a.x, a.xd, a.q, a.det_jjt, a.r, a.jt_tau, a.theta_hat});
+    // The configured delay at this receiving time (with delay steps) beside what tau used.
+    int slot = 0;
+    for (const LinkSpec& link : scenario_.links) {
+      if (link.to != static_cast<int>(i)) continue;
+      double configured = link.delay().at(a.t);
+      for (const netem::LinkFault& f : link.model.faults) {
+        if (f.kind == netem::LinkFault::Kind::kDelayStep && a.t >= f.start && a.t <= f.end) configured += f.extra_delay;
+      }
+      const double effective = slot < a.effective_delay.size() ? a.effective_delay[slot] : std::nan("");
+      std::fprintf(links_csv_, "%.6f,%d,%d,%.9g,", a.t, scenario_.agents[link.from].id, a.agent, configured);
+      if (!std::isnan(effective)) std::fprintf(links_csv_, "%.9g", effective);
+      std::fputc('\n', links_csv_);
+      ++slot;
+    }
   }
   metrics_.record_step(agents.front().t, samples_, agents.front().xd);
   ++recorded_;
@@ -45,6 +70,9 @@ void RunRecorder::record(std::span<const StepTelemetry> agents) {
 
 nlohmann::json RunRecorder::finish(nlohmann::json run_keys, double wall_seconds) {
   csv_.close();
+  const bool links_ok = std::ferror(links_csv_) == 0 && std::fclose(links_csv_) == 0;
+  links_csv_ = nullptr;
+  if (!links_ok) throw std::runtime_error((out_dir_ / "links.csv").string() + ": write failed");
   nlohmann::json summary = {{"scenario", scenario_.name},  {"scenario_file", scenario_.file},
                             {"duration", scenario_.duration}, {"dt", scenario_.dt},
                             {"steps", recorded_},             {"sync_law", to_string(scenario_.law)},

@@ -1,6 +1,9 @@
 #include "tasksync/runtime/scenario.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <map>
 #include <set>
 
@@ -151,22 +154,143 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
   return agent;
 }
 
-netem::DelayModel parse_delay(const ConfigNode& node) {
-  node.expect_keys({"offset", "terms"});
-  const double offset = node.has("offset") ? node["offset"].number() : 0.0;
-  std::vector<netem::SinusoidTerm> terms;
-  if (auto list = node.find("terms")) {
-    for (const ConfigNode& t : list->items()) {
-      t.expect_keys({"amplitude", "omega", "phase"});
-      terms.push_back({t["amplitude"].number(), t["omega"].number(),
-                       t.has("phase") ? t["phase"].number() : 0.0});
+/// A trace file of "t, delay" lines [s] (a header line and '#' comments are skipped).
+std::vector<netem::TracePoint> read_trace(const ConfigNode& node, const std::string& scenario_file) {
+  const std::filesystem::path path = std::filesystem::path(scenario_file).parent_path() / node.text();
+  std::ifstream in(path);
+  if (!in) node.fail("cannot read the trace file " + path.string());
+  std::vector<netem::TracePoint> points;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    double t = 0.0, delay = 0.0;
+    char comma = 0;
+    std::istringstream row(line);
+    if (!(row >> t >> comma >> delay) || comma != ',') {
+      if (points.empty() && number == 1) continue;  // header
+      node.fail(path.string() + ":" + std::to_string(number) + ": expected 't, delay'");
     }
+    points.push_back({t, delay});
   }
+  return points;
+}
+
+netem::DelayModel parse_delay(const ConfigNode& node, const std::string& scenario_file) {
+  node.expect_keys({"offset", "terms", "trace"});
   try {
+    if (node.has("trace")) {
+      if (node.has("offset") || node.has("terms")) node.fail("set trace, or offset and terms, not both");
+      return netem::DelayModel::from_trace(read_trace(node["trace"], scenario_file));
+    }
+    const double offset = node.has("offset") ? node["offset"].number() : 0.0;
+    std::vector<netem::SinusoidTerm> terms;
+    if (auto list = node.find("terms")) {
+      for (const ConfigNode& t : list->items()) {
+        t.expect_keys({"amplitude", "omega", "phase"});
+        terms.push_back({t["amplitude"].number(), t["omega"].number(), t.has("phase") ? t["phase"].number() : 0.0});
+      }
+    }
     return netem::DelayModel(offset, std::move(terms));
+  } catch (const ConfigError&) {
+    throw;
   } catch (const std::invalid_argument& e) {
     node.fail(e.what());
   }
+}
+
+double probability(const ConfigNode& node) {
+  const double p = node.number();
+  if (p < 0.0 || p > 1.0) node.fail("expected a probability in [0, 1]");
+  return p;
+}
+
+netem::JitterModel parse_jitter(const ConfigNode& node) {
+  node.expect_keys({"kind", "scale", "shape", "bound", "correlation"});
+  netem::JitterModel j;
+  const std::string kind = node["kind"].text();
+  if (kind == "uniform") j.kind = netem::JitterModel::Kind::kUniform;
+  else if (kind == "normal") j.kind = netem::JitterModel::Kind::kNormal;
+  else if (kind == "pareto") j.kind = netem::JitterModel::Kind::kPareto;
+  else node["kind"].fail("expected uniform, normal or pareto, got '" + kind + "'");
+  j.scale = node["scale"].positive_number();
+  j.bound = node["bound"].positive_number();
+  if (node.has("shape")) j.shape = node["shape"].positive_number();
+  if (node.has("correlation")) {
+    j.correlation = node["correlation"].number();
+    if (j.correlation < 0.0 || j.correlation >= 1.0) node["correlation"].fail("expected a value in [0, 1)");
+  }
+  return j;
+}
+
+netem::LossModel parse_loss(const ConfigNode& node) {
+  node.expect_keys({"kind", "probability", "good_to_bad", "bad_to_good", "loss_in_good", "loss_in_bad"});
+  netem::LossModel l;
+  const std::string kind = node["kind"].text();
+  if (kind == "bernoulli") {
+    l.kind = netem::LossModel::Kind::kBernoulli;
+    l.probability = probability(node["probability"]);
+  } else if (kind == "gilbert_elliott") {
+    l.kind = netem::LossModel::Kind::kGilbertElliott;
+    l.good_to_bad = probability(node["good_to_bad"]);
+    l.bad_to_good = probability(node["bad_to_good"]);
+    if (node.has("loss_in_good")) l.loss_in_good = probability(node["loss_in_good"]);
+    if (node.has("loss_in_bad")) l.loss_in_bad = probability(node["loss_in_bad"]);
+  } else {
+    node["kind"].fail("expected bernoulli or gilbert_elliott, got '" + kind + "'");
+  }
+  return l;
+}
+
+std::vector<netem::LinkFault> parse_faults(const ConfigNode& node) {
+  std::vector<netem::LinkFault> faults;
+  for (const ConfigNode& f : node.items()) {
+    f.expect_keys({"kind", "start", "end", "extra_delay"});
+    netem::LinkFault fault;
+    const std::string kind = f["kind"].text();
+    if (kind == "down") fault.kind = netem::LinkFault::Kind::kDown;
+    else if (kind == "delay_step") fault.kind = netem::LinkFault::Kind::kDelayStep;
+    else f["kind"].fail("expected down or delay_step, got '" + kind + "'");
+    fault.start = f["start"].number();
+    fault.end = f["end"].number();
+    if (fault.end < fault.start) f["end"].fail("expected end >= start");
+    if (fault.kind == netem::LinkFault::Kind::kDelayStep) {
+      fault.extra_delay = f["extra_delay"].number();
+      if (fault.extra_delay < 0.0) f["extra_delay"].fail("expected a delay >= 0");
+    }
+    faults.push_back(fault);
+  }
+  return faults;
+}
+
+netem::JitterBufferOptions parse_buffer(const ConfigNode& node) {
+  node.expect_keys({"playout_delay", "adaptive", "window", "max_rate", "max_age", "interpolate", "arrival_order"});
+  netem::JitterBufferOptions b;
+  if (node.has("playout_delay")) {
+    b.playout_delay = node["playout_delay"].number();
+    if (b.playout_delay < 0.0) node["playout_delay"].fail("expected a delay >= 0");
+  }
+  if (node.has("max_age")) b.max_age = node["max_age"].positive_number();
+  if (node.has("adaptive")) b.adaptive = node["adaptive"].boolean();
+  if (node.has("window")) b.window = node["window"].positive_number();
+  if (node.has("max_rate")) {
+    b.max_rate = node["max_rate"].positive_number();
+    if (b.max_rate >= 1.0) node["max_rate"].fail("expected a rate below 1 (eq. 22)");
+  }
+  if (node.has("interpolate")) b.interpolate = node["interpolate"].boolean();
+  if (node.has("arrival_order")) b.arrival_order = node["arrival_order"].boolean();
+  if (b.arrival_order && (b.interpolate || b.playout_delay > 0.0 || b.adaptive)) {
+    node["arrival_order"].fail("arrival_order plays samples as they come: no playout_delay, no interpolate");
+  }
+  if (b.interpolate && !(b.playout_delay > 0.0 || b.adaptive)) {
+    node["interpolate"].fail("interpolation needs a playout_delay > 0 or adaptive playout");
+  }
+  return b;
+}
+
+/// The seed of one directed link's random streams, from the scenario seed and the link's ends.
+std::uint64_t link_seed(std::uint64_t scenario_seed, int from_id, int to_id) {
+  return scenario_seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(from_id) * 1000003ULL +
+         static_cast<std::uint64_t>(to_id);
 }
 
 }  // namespace
@@ -200,7 +324,7 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   for (const std::string& assignment : overrides) apply_override(root_yaml, assignment);
   const ConfigNode root(root_yaml, file, "");
   root.expect_keys({"name", "description", "duration", "dt", "integrator", "trajectory",
-                    "controller", "sync", "agents", "links", "output"});
+                    "controller", "sync", "agents", "links", "output", "seed"});
 
   Scenario s;
   s.file = file;
@@ -208,6 +332,11 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   if (auto d = root.find("description")) s.description = d->text();
   s.duration = root["duration"].positive_number();
   if (auto dt = root.find("dt")) s.dt = dt->positive_number();
+  if (auto seed = root.find("seed")) {
+    const int value = seed->integer();
+    if (value < 0) seed->fail("expected an integer >= 0");
+    s.seed = static_cast<std::uint64_t>(value);
+  }
   if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
     root["duration"].fail("expected a whole number of control steps dt");
   }
@@ -264,7 +393,8 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   if (auto links = root.find("links")) {
     std::set<std::pair<int, int>> seen;
     for (const ConfigNode& l : links->items()) {
-      l.expect_keys({"between", "from", "to", "delay", "d"});
+      l.expect_keys({"between", "from", "to", "delay", "jitter", "loss", "duplicate", "reorder", "faults",
+                     "seed", "buffer", "d"});
       auto agent_index = [&](const ConfigNode& id_node) {
         const auto it = index_of_id.find(id_node.integer());
         if (it == index_of_id.end()) id_node.fail("no agent has id " + id_node.text());
@@ -280,7 +410,23 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
       } else {
         directions = {{agent_index(l["from"]), agent_index(l["to"])}};
       }
-      const netem::DelayModel delay = l.has("delay") ? parse_delay(l["delay"]) : netem::DelayModel();
+      netem::LinkModelSpec model;
+      if (l.has("delay")) model.delay = parse_delay(l["delay"], file);
+      if (l.has("jitter")) model.jitter = parse_jitter(l["jitter"]);
+      if (l.has("loss")) model.loss = parse_loss(l["loss"]);
+      if (l.has("duplicate")) model.duplicate_probability = probability(l["duplicate"]);
+      if (l.has("reorder")) {
+        const ConfigNode reorder = l["reorder"];
+        reorder.expect_keys({"probability", "delay"});
+        model.reorder_probability = probability(reorder["probability"]);
+        model.reorder_delay = reorder["delay"].positive_number();
+      }
+      if (l.has("faults")) model.faults = parse_faults(l["faults"]);
+      const std::optional<std::uint64_t> own_seed =
+          l.has("seed") ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(l["seed"].integer())) : std::nullopt;
+      std::optional<netem::JitterBufferOptions> buffer;
+      if (l.has("buffer")) buffer = parse_buffer(l["buffer"]);
+      else if (model.impaired()) buffer = netem::JitterBufferOptions{};  // what arrives is what plays
       const double d = l.has("d") ? l["d"].positive_number() : default_d;
       for (const auto& [from, to] : directions) {
         const std::string name = "link " + std::to_string(s.agents[from].id) + "->" +
@@ -288,7 +434,7 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
         if (from == to) l.fail(name + " is a self-loop");
         if (!seen.insert({from, to}).second) l.fail(name + " is listed twice");
         // eq. (22): the theorems need dT/dt < 1; eq. (24): d_ji^2 <= 1 - max dT/dt.
-        const double rate = delay.rate_bound();
+        const double rate = model.delay.rate_bound();
         if (s.law == SyncLaw::kDelayCompensated && d * d > 1.0 - rate + 1e-12) {
           l.fail(name + ": d = " + std::to_string(d) + " violates eq. 24 (d^2 <= 1 - max dT/dt = " +
                  std::to_string(1.0 - rate) + ")");
@@ -297,7 +443,9 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
           s.warnings.push_back(name + ": max dT/dt = " + std::to_string(rate) +
                                " >= 1 violates eq. 22; the paper's guarantees do not hold");
         }
-        s.links.push_back({from, to, delay, d});
+        model.seed = own_seed ? *own_seed + static_cast<std::uint64_t>(from) : link_seed(s.seed, s.agents[from].id,
+                                                                                            s.agents[to].id);
+        s.links.push_back({from, to, model, buffer, d});
       }
     }
   }

@@ -6,8 +6,13 @@
 
 #include <vector>
 
+#include <memory>
+
 #include "tasksync/netem/delay_statistics.hpp"
+#include "tasksync/netem/jitter_buffer.hpp"
+#include "tasksync/netem/link_model.hpp"
 #include "tasksync/netem/sample_history.hpp"
+#include "tasksync/netem/shim.hpp"
 #include "tasksync/runtime/agent_core.hpp"
 #include "tasksync/runtime/run_metrics.hpp"
 
@@ -22,6 +27,11 @@ struct OutputSample {
   VecX x;                  ///< X_i(t_k) [m], for the metrics
 };
 
+/// Incoming links per agent.
+inline constexpr int kMaxIncomingLinks = 16;
+/// One number per incoming link.
+using VecLinks = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxIncomingLinks, 1>;
+
 /// Everything the coordinator records of one agent at one control step.
 struct StepTelemetry {
   int agent = 0;
@@ -32,13 +42,17 @@ struct StepTelemetry {
   VecQ q, jt_tau;
   VecP theta_hat;
   double det_jjt = 0.0;
+  VecLinks effective_delay;  ///< per incoming link: T^, the age of what tau used [s]; NaN: gap
 };
 
 /// Receive-side counters and measured delays of one incoming link.
 struct LinkReport {
   int link = 0;  ///< index into Scenario::links
   LinkCounts counts;
-  netem::DelayStatistics delay;
+  netem::DelayStatistics delay;      ///< release - send of every released sample
+  netem::DelayStatistics effective;  ///< T^ at every control step
+  long gaps = 0;                     ///< steps with nothing playable
+  double effective_rate_max = 0.0;   ///< largest dT^/dt (eq. 22 asks < 1)
 };
 
 class AgentNode {
@@ -72,15 +86,29 @@ class AgentNode {
   void finish_step(long k, bool last, StepTelemetry& out);
 
  private:
-  /// Newest step index of the sender that interpolation at t_k - T(t_k) reads.
+  /// The sender's newest step that step k may depend on: what interpolation at t_k - T(t_k)
+  /// reads, or, through a jitter buffer, every sample that the link model may make due by t_k.
   long needed_step(int slot, long k) const;
+  /// The paper's delay operator: r_j(t - T(t)) by interpolation; returns T^.
+  double read_ideal(int slot, double t);
+  /// Shim and jitter buffer; returns T^, or NaN on a gap.
+  double read_buffered(int slot, double t);
+
+  /// The shim and the jitter buffer of one impaired or buffered link.
+  struct BufferedLink {
+    netem::LinkModel model;
+    netem::Shim<VecX> shim;
+    netem::JitterBuffer<VecX> buffer;
+  };
 
   const Scenario& scenario_;
   int index_;
   AgentCore core_;
   std::vector<int> incoming_;
-  std::vector<netem::SampleHistory<VecX>> histories_;  ///< one per incoming link
-  std::vector<long> newest_step_;                      ///< per incoming link, -1 when empty
+  std::vector<netem::SampleHistory<VecX>> histories_;   ///< per incoming link (ideal links)
+  std::vector<std::unique_ptr<BufferedLink>> buffered_;  ///< per incoming link, null if ideal
+  std::vector<long> newest_step_;                       ///< per incoming link, -1 when none arrived
+  std::vector<double> previous_effective_;              ///< T^ of the last step, for dT^/dt
   std::vector<LinkReport> reports_;
   std::vector<NeighbourOutput> inputs_;
 };

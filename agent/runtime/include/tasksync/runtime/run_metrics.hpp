@@ -30,6 +30,9 @@ struct LinkResult {
   double delay_p50 = -1, delay_p99 = -1, delay_max = -1;  ///< [s]; negative: no sample
   /// Transport latency publish -> take [s]; negative: not measured (in-process runs).
   double latency_p50 = -1, latency_p99 = -1, latency_max = -1;
+  /// T^, the age of what the sync law used [s], its largest rate dT^/dt, and steps with nothing.
+  double effective_p50 = -1, effective_max = -1, effective_rate_max = 0;
+  long gaps = 0;
 };
 
 class RunMetrics {

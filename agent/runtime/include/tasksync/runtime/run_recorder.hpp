@@ -14,6 +14,9 @@ class RunRecorder {
  public:
   /// @throws std::runtime_error when out_dir or its files cannot be created.
   RunRecorder(const Scenario& scenario, const std::filesystem::path& out_dir);
+  ~RunRecorder();
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
 
   /// Every agent's telemetry of one control step, in scenario order.
   void record(std::span<const StepTelemetry> agents);
@@ -31,6 +34,7 @@ class RunRecorder {
   std::filesystem::path out_dir_;
   RunMetrics metrics_;
   TimeseriesWriter csv_;
+  std::FILE* links_csv_;  ///< links.csv: t, from, to, delay_configured, delay_effective
   std::vector<AgentSample> samples_;
   long recorded_ = 0;
 };

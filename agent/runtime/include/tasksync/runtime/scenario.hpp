@@ -9,7 +9,10 @@
 #include "tasksync/control/graph.hpp"
 #include "tasksync/control/sync_law.hpp"
 #include "tasksync/control/task_space_controller.hpp"
-#include "tasksync/netem/delay_model.hpp"
+#include <optional>
+
+#include "tasksync/netem/jitter_buffer.hpp"
+#include "tasksync/netem/link_model.hpp"
 #include "tasksync/plant/planar_arm.hpp"
 
 namespace tasksync {
@@ -26,8 +29,13 @@ struct AgentSpec {
 struct LinkSpec {
   int from = 0;  ///< sender, 0-based agent index
   int to = 0;    ///< receiver, 0-based agent index
-  netem::DelayModel delay;
+  netem::LinkModelSpec model;  ///< delay T(t) and any impairments
+  /// Receive path. Without a jitter buffer (the paper's delay operator): r_j(t - T(t)) by linear
+  /// interpolation of the sender's samples, for deterministic delays. With one: the shim releases
+  /// each sample when the link model makes it due, and the buffer plays what has arrived.
+  std::optional<netem::JitterBufferOptions> buffer;
   double d = 1.0;  ///< d_ji of eq. 24-25
+  const netem::DelayModel& delay() const { return model.delay; }
 };
 
 struct Scenario {
@@ -43,6 +51,7 @@ struct Scenario {
   SyncLaw law = SyncLaw::kNone;
   double ks = 0.0;
   double sample_period = 0.01;  ///< timeseries.csv row spacing [s]
+  std::uint64_t seed = 1;       ///< seeds every link model (each link draws its own stream)
   std::vector<std::string> warnings;  ///< accepted but questionable choices (printed by `check`)
 
   /// Control steps after t = 0: t_k = k dt for k = 0..steps().
