@@ -55,8 +55,8 @@ TEST(Scenario, ExtendsMergesAgentsById) {
 TEST(Scenario, DelayScenarioCarriesThePapersDelays) {
   const Scenario s = load_scenario(scenario_path("paper-sim-delay25.yaml"));
   EXPECT_EQ(s.law, SyncLaw::kDelayCompensated);
-  EXPECT_NEAR(s.links[0].delay.at(M_PI), 1.1, 1e-12);  // T12(pi) = 0.6 + 0.5 sin(pi/2)
-  EXPECT_NEAR(s.links[5].delay.at(M_PI), 0.5, 1e-12);  // T43
+  EXPECT_NEAR(s.links[0].delay().at(M_PI), 1.1, 1e-12);  // T12(pi) = 0.6 + 0.5 sin(pi/2)
+  EXPECT_NEAR(s.links[5].delay().at(M_PI), 0.5, 1e-12);  // T43
   EXPECT_DOUBLE_EQ(s.links[0].d, 0.5);
   EXPECT_DOUBLE_EQ(s.agents[0].theta_hat0[0],
                    0.8 * PlanarArmRegressor::true_parameters(PlanarArmModel(s.agents[0].links))[0]);
