@@ -17,7 +17,9 @@ tasksync_test(plant_tests
 tasksync_test(netem_tests
   netem/delay_model_test.cpp
   netem/sample_history_test.cpp
-  netem/delay_statistics_test.cpp)
+  netem/delay_statistics_test.cpp
+  netem/link_model_test.cpp
+  netem/jitter_buffer_test.cpp)
 tasksync_test(control_tests
   control/regressor_test.cpp
   control/task_space_controller_test.cpp

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdlib>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "tasksync/plant/kdl_reference.hpp"
@@ -29,7 +30,8 @@ const AgentSpec& agent_with(int links) {
   for (const AgentSpec& spec : scenario().agents) {
     if (static_cast<int>(spec.links.size()) == links) return spec;
   }
-  std::abort();
+  throw std::invalid_argument("paper-sim-delay25.yaml: no agent with " + std::to_string(links) +
+                              " links");
 }
 
 /// Two neighbours, as every agent has on the paper's ring; their outputs are held constant.

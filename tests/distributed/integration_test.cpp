@@ -39,11 +39,10 @@ int processes_mentioning(const std::string& needle) {
   return count;
 }
 
-// DESIGN.md, Time: with the virtual clock a distributed run gives the same numbers as `sim`.
-TEST(Distributed, VirtualClockRunEqualsSim) {
+/// `run --clock virtual` and `sim` of one scenario must agree bit for bit.
+void expect_run_equals_sim(const std::string& scenario, const std::string& id) {
   const test::TempDir run_dir, sim_dir;
-  const std::string scenario = scenario_path("paper-sim-delay25.yaml") + " --set duration=3";
-  const auto run = run_tasksync("run " + scenario + " --clock virtual --run-id " + run_id("virtual") +
+  const auto run = run_tasksync("run " + scenario + " --clock virtual --run-id " + run_id(id) +
                                 " --out " + run_dir.path().string());
   ASSERT_EQ(run.status, 0) << run.output;
   ASSERT_EQ(run_tasksync("sim " + scenario + " --out " + sim_dir.path().string()).status, 0);
@@ -67,6 +66,24 @@ TEST(Distributed, VirtualClockRunEqualsSim) {
     }
   }
   EXPECT_EQ(a, b) << a.dump(1) << "\n---\n" << b.dump(1);
+  EXPECT_EQ(read_file(run_dir.path() / "links.csv"), read_file(sim_dir.path() / "links.csv"));
+}
+
+// DESIGN.md, Time: with the virtual clock a distributed run gives the same numbers as `sim`.
+TEST(Distributed, VirtualClockRunEqualsSim) {
+  expect_run_equals_sim(scenario_path("paper-sim-delay25.yaml") + " --set duration=3", "virtual");
+}
+
+// The same with every network model on: jitter, loss, bursts, duplication, reordering, faults.
+TEST(Distributed, VirtualClockRunEqualsSimWithEveryNetworkModel) {
+  expect_run_equals_sim(scenario_path("paper-sim-delay25-jitter.yaml") +
+                            " --set duration=3"
+                            " --set 'links.1.loss={kind: gilbert_elliott, good_to_bad: 0.01, bad_to_good: 0.3}'"
+                            " --set links.2.duplicate=0.05"
+                            " --set 'links.2.reorder={probability: 0.1, delay: 0.03}'"
+                            " --set 'links.3.faults=[{kind: down, start: 1.0, end: 1.5},"
+                            " {kind: delay_step, start: 2.0, end: 2.5, extra_delay: 0.2}]'",
+                        "models");
 }
 
 // The core issue's convergence criteria, with looser bounds, over the wall clock.
@@ -86,6 +103,22 @@ TEST(Distributed, RealtimeClockConverges) {
   for (const auto& link : s["links"]) {
     EXPECT_GT(link["received"].get<long>(), 19000) << link;  // best effort, but loopback
     EXPECT_GE(link["delay_measured_p50"].get<double>(), 0.1) << link;
+  }
+  // The delay the controller saw follows the configured T(t) within 1 ms (the 1 kHz step) plus
+  // the real latency, at the 99th percentile, on every link.
+  const test::Csv links = test::read_csv(dir.path() / "links.csv");
+  for (const auto& link : s["links"]) {
+    std::vector<double> excess;
+    for (size_t k = 0; k < links.rows(); ++k) {
+      const double effective = links.columns.at("delay_effective")[k];
+      if (links.columns.at("from")[k] != link["from"] || links.columns.at("to")[k] != link["to"] ||
+          std::isnan(effective)) continue;
+      excess.push_back(std::abs(effective - links.columns.at("delay_configured")[k]));
+    }
+    ASSERT_GT(excess.size(), 1900u);
+    std::sort(excess.begin(), excess.end());
+    const double p99 = excess[excess.size() * 99 / 100];
+    EXPECT_LE(p99, 0.001 + link["network_latency_p99"].get<double>()) << link;
   }
 }
 

@@ -20,9 +20,14 @@ class PaperClaims : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
     runs_ = new std::map<std::string, Run>;
-    for (const char* name : {"paper-sim-nosync", "paper-sim-sync", "paper-sim-delay17", "paper-sim-delay25",
-                             "paper-sim-nosubtask"}) {
-      const Scenario s = load_scenario(test::scenario_path(std::string(name) + ".yaml"));
+    const std::vector<std::pair<std::string, std::vector<std::string>>> runs{
+        {"paper-sim-nosync", {}}, {"paper-sim-sync", {}}, {"paper-sim-delay17", {}}, {"paper-sim-delay25", {}},
+        {"paper-sim-nosubtask", {}}, {"paper-sim-delay25-jitter", {}},
+        {"arrival-order", {"links.0.buffer={arrival_order: true}", "links.1.buffer={arrival_order: true}",
+                           "links.2.buffer={arrival_order: true}", "links.3.buffer={arrival_order: true}"}}};
+    for (const auto& [name, overrides] : runs) {
+      const std::string file = name == "arrival-order" ? "paper-sim-delay25-jitter" : name;
+      const Scenario s = load_scenario(test::scenario_path(file + ".yaml"), overrides);
       const auto out = dir_->path() / name;
       const SimulationResult result = run_simulation(s, out);
       ASSERT_TRUE(result.ok) << name << ": " << result.error;
@@ -34,6 +39,11 @@ class PaperClaims : public ::testing::Test {
     delete dir_;
   }
   static const Run& run(const std::string& name) { return runs_->at(name); }
+  static double worst(const nlohmann::json& list, const char* key) {
+    double out = 0.0;
+    for (const auto& item : list) out = std::max(out, item[key].get<double>());
+    return out;
+  }
 
   /// Agent `id`'s joint `column` (q0, q1, ...) over t in [from, end].
   static std::vector<double> joint_after(const Run& r, int id, const std::string& column, double from) {
@@ -98,6 +108,24 @@ TEST_F(PaperClaims, Eq25BeatsEq17UnderDelays) {
     EXPECT_LT(p25[k]["sync_error_rms_after_5s"].get<double>(), p17[k]["sync_error_rms_after_5s"].get<double>())
         << "pair " << p17[k]["a"] << "-" << p17[k]["b"];
   }
+}
+
+// Section IV's remark on packet reordering: with jitter that reorders and 5 % loss, eq. 25 behind
+// the jitter buffer stays bounded and converges, the buffer keeps dT^/dt <= 1 (never back in
+// send time), while playing samples in arrival order makes T^ jump (dT^/dt far above 1, eq. 22).
+TEST_F(PaperClaims, JitterBufferKeepsEq22WhereArrivalOrderBreaksIt) {
+  const nlohmann::json& buffered = run("paper-sim-delay25-jitter").summary;
+  for (const auto& [id, agent] : buffered["agents"].items()) {
+    EXPECT_LT(agent["tracking_error_final"].get<double>(), 5e-3) << id;
+  }
+  EXPECT_LT(worst(buffered["pairs"], "sync_error_max_after_10s"), 5e-2);
+  EXPECT_LE(worst(buffered["links"], "effective_delay_rate_max"), 1.0 + 1e-9);
+  for (const auto& link : buffered["links"]) {
+    EXPECT_GT(link["lost"].get<long>(), 0.03 * 20001) << link;  // the 5 % Bernoulli loss happened
+    EXPECT_LT(link["late_dropped"].get<long>(), 0.01 * 20001) << link;
+  }
+  const nlohmann::json& naive = run("arrival-order").summary;
+  for (const auto& link : naive["links"]) EXPECT_GT(link["effective_delay_rate_max"].get<double>(), 10.0) << link;
 }
 
 }  // namespace

@@ -101,6 +101,7 @@ class JitterBuffer {
   }
 
   long gaps() const { return gaps_; }
+  std::size_t samples_held() const { return samples_.size(); }
   /// The playout delay P in force [s].
   double playout_delay() const { return adaptive_playout_; }
   /// Largest dT^/dt between consecutive successful reads (eq. 22 asks < 1).
