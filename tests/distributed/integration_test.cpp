@@ -111,11 +111,13 @@ TEST(Distributed, RealtimeClockConverges) {
     std::vector<double> excess;
     for (size_t k = 0; k < links.rows(); ++k) {
       const double effective = links.columns.at("delay_effective")[k];
+      const double configured = links.columns.at("delay_configured")[k];
+      // Before t = T(t) the law uses r_j(0): the age is t, not T (the paper's convention).
       if (links.columns.at("from")[k] != link["from"] || links.columns.at("to")[k] != link["to"] ||
-          std::isnan(effective)) continue;
-      excess.push_back(std::abs(effective - links.columns.at("delay_configured")[k]));
+          std::isnan(effective) || links.columns.at("t")[k] < configured) continue;
+      excess.push_back(std::abs(effective - configured));
     }
-    ASSERT_GT(excess.size(), 1900u);
+    ASSERT_GT(excess.size(), 1800u);
     std::sort(excess.begin(), excess.end());
     const double p99 = excess[excess.size() * 99 / 100];
     EXPECT_LE(p99, 0.001 + link["network_latency_p99"].get<double>()) << link;
