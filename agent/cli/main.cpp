@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -59,9 +60,18 @@ int check(const std::string& file, const std::vector<std::string>& overrides) {
               file.c_str(), s.name.c_str(), s.agents.size(), s.links.size(),
               tasksync::to_string(s.law).c_str(), s.steps(), s.dt);
   for (const tasksync::LinkSpec& l : s.links) {
-    std::printf("  link %d->%d: delay in [%.3f, %.3f] s, mean %.3f s, max dT/dt %.3f, d %.3f\n",
-                s.agents[l.from].id, s.agents[l.to].id, l.delay().lower_bound(), l.delay().upper_bound(),
-                l.delay().mean(), l.delay().rate_bound(), l.d);
+    std::printf("  link %d->%d: delay in [%.3f, %.3f] s, mean %.3f s, max dT/dt %.3f, d %.3f", s.agents[l.from].id,
+                s.agents[l.to].id, l.delay().lower_bound(), l.delay().upper_bound(), l.delay().mean(),
+                l.delay().rate_bound(), l.d);
+    if (l.model.impaired()) {
+      std::printf("; impaired: arrival delay in [%.3f, %.3f] s", l.model.min_delay(), l.model.max_delay());
+    }
+    if (l.buffer) {
+      std::printf("; jitter buffer: %s playout %.3f s%s%s", l.buffer->arrival_order ? "arrival order," : l.buffer->adaptive ? "adaptive," : "fixed,",
+                  l.buffer->playout_delay, l.buffer->interpolate ? ", interpolated" : "",
+                  std::isfinite(l.buffer->max_age) ? ", age cap" : "");
+    }
+    std::printf("\n");
   }
   for (const std::string& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
   return 0;

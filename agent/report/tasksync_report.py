@@ -166,33 +166,27 @@ def per_agent_figure(run, written, prefix, name, ylabel, title):
 
 
 def delays_figure(run, written):
-    """Configured T(t) per link against what the receiver measured (p50, p99, max)."""
-    links = run.summary["links"]
-    if not links:
+    """Configured T(t) per link against T^, the age of what the sync law used (links.csv)."""
+    path = run.dir / "links.csv"
+    if not path.exists() or not run.summary["links"]:
         return
-    t = np.linspace(0.0, run.summary["duration"], 500)
-    fig, ax = plt.subplots(figsize=(8, 4))
-    seen = {}
-    for link in links:
-        model = link["delay_model"]
-        curve = model["offset"] + sum(term["amplitude"] * np.sin(term["omega"] * t + term["phase"])
-                                      for term in model["terms"])
-        key = json.dumps(model, sort_keys=True)
-        color = seen.setdefault(key, f"C{len(seen)}")
-        ax.plot(t, curve * np.ones_like(t), color=color, lw=1)
-        for stat, style in (("delay_measured_p50", ":"), ("delay_measured_max", "-.")):
-            if link.get(stat) is not None:
-                ax.axhline(link[stat], color=color, ls=style, lw=0.8)
-    names = {}
-    for link in links:
-        names.setdefault(json.dumps(link["delay_model"], sort_keys=True), []).append(f"{link['from']}->{link['to']}")
-    handles = [plt.Line2D([], [], color=seen[k], label=", ".join(v)) for k, v in names.items()]
-    handles += [plt.Line2D([], [], color="k", ls=":", label="measured p50"),
-                plt.Line2D([], [], color="k", ls="-.", label="measured max")]
-    ax.legend(handles=handles, fontsize=7)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("delay T(t) [s]")
-    ax.set_title(f"Configured link delays (solid) and measured delays of the samples used\n{run.label}")
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return
+    links = sorted({(int(r["from"]), int(r["to"])) for r in rows})
+    fig, axes = plt.subplots(len(links), 1, figsize=(8, 1.6 * len(links) + 1), sharex=True, squeeze=False)
+    for ax, (a, b) in zip(axes[:, 0], links):
+        mine = [r for r in rows if int(r["from"]) == a and int(r["to"]) == b]
+        t = np.array([float(r["t"]) for r in mine])
+        configured = np.array([float(r["delay_configured"]) for r in mine])
+        effective = np.array([float(r["delay_effective"]) if r["delay_effective"] else math.nan for r in mine])
+        ax.plot(t, configured, "k-", lw=1, label="configured T(t)")
+        ax.plot(t, effective, "-", lw=0.8, color="C1", label="effective $\\hat T$(t)")
+        ax.set_ylabel(f"{a}->{b} [s]")
+    axes[0][0].legend(fontsize=7, loc="upper right")
+    axes[-1][0].set_xlabel("t [s]")
+    axes[0][0].set_title(f"Link delays: configured and as used by the sync law\n{run.label}")
     save(fig, run.dir, "delays", written)
 
 

@@ -161,7 +161,10 @@ void AgentNode::finish_step(long k, bool last, StepTelemetry& out) {
     if (std::isnan(effective)) continue;
     LinkReport& report = reports_[slot];
     report.effective.add(effective);
-    if (!std::isnan(previous_effective_[slot]) && k > 0) {
+    // dT^/dt from the first sample that is not the start-up stand-in r_j(0).
+    const bool startup = !buffered_[slot] && t < scenario_.links[incoming_[slot]].delay().at(t);
+    if (startup) continue;
+    if (!std::isnan(previous_effective_[slot])) {
       report.effective_rate_max =
           std::max(report.effective_rate_max, (effective - previous_effective_[slot]) / scenario_.dt);
     }
