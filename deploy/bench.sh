@@ -42,7 +42,9 @@ echo "load:     $(cut -d ' ' -f 1-3 /proc/loadavg)"
 echo
 echo "== micro-benchmarks (median of 5 repetitions; raw results in $out/bench.json)"
 "$bench" --benchmark_repetitions=5 --benchmark_display_aggregates_only=true \
-  --benchmark_out="$out/bench.json" --benchmark_out_format=json | grep -E '^-|^Benchmark|_median'
+  --benchmark_out="$out/bench.json" --benchmark_out_format=json | grep -E '^-|^Benchmark|_median' \
+  | tee "$out/bench.txt"
+step_ns=$(awk '$1 == "BM_AgentStep/links:3_median" { print $2 }' "$out/bench.txt")
 
 echo
 echo "== tasksync sim $(basename "$scenario"), $runs runs"
@@ -69,4 +71,11 @@ if command -v hyperfine >/dev/null; then
 else
   echo "hyperfine not installed (apt-get install hyperfine): skipped"
 fi
-echo "target: under 0.2 s wall (>= 100x real time for the 20 s scenario)"
+
+# The targets of docs/performance.md.
+wall=$(median <"$out/wall_seconds.txt")
+verdict() { awk -v v="$1" -v limit="$2" 'BEGIN { print (v != "" && v <= limit) ? "met" : "NOT met" }'; }
+echo
+echo "== targets"
+echo "one 3-link agent step <= 3000 ns: ${step_ns:-?} ns, $(verdict "$step_ns" 3000)"
+echo "20 s scenario <= 0.2 s wall (>= 100x real time): $wall s, $(verdict "$wall" 0.2)"

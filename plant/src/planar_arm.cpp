@@ -1,6 +1,5 @@
 #include "tasksync/plant/planar_arm.hpp"
 
-#include <Eigen/Cholesky>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -56,13 +55,12 @@ void check_size(const VecQ& v, int n, const char* name) {
   }
 }
 
-
-/// Solves M x = b in place for symmetric positive definite M (n <= kMaxDof) by Cholesky,
-/// M = L L^T, with L overwriting the lower triangle of `m`. Eigen's LLT<MatQQ> spends more on
-/// set-up (L1 norm, blocking, out-of-line triangular solves) than on arithmetic at these sizes.
-/// The operations are Eigen's unblocked LLT and triangular solves in Eigen's order, so for
-/// n <= 4 the result is the same to the bit; beyond, the back substitution's dot products are
-/// summed sequentially where Eigen pairs SIMD lanes (a rounding-level difference).
+/// Solves M x = b in place for symmetric positive definite M by Cholesky, M = L L^T, with L
+/// overwriting the lower triangle of `m`. Written out because at n <= kMaxDof Eigen's LLT<MatQQ>
+/// spends more on set-up (L1 norm, blocking, out-of-line triangular solves) than on arithmetic.
+/// Same operations in the same order as Eigen's unblocked LLT and triangular solves: identical
+/// to the bit for n <= 4; above, Eigen pairs SIMD lanes in the back substitution's dot products
+/// (a last-bit difference).
 void cholesky_solve_in_place(MatQQ& m, VecQ& x) {
   const int n = static_cast<int>(m.rows());
   for (int k = 0; k < n; ++k) {
@@ -72,7 +70,7 @@ void cholesky_solve_in_place(MatQQ& m, VecQ& x) {
       for (int j = 1; j < k; ++j) row_squared += m(k, j) * m(k, j);
       pivot -= row_squared;
     }
-    pivot = std::sqrt(pivot);  // NaN when M is not positive definite: caught as non-finite
+    pivot = std::sqrt(pivot);  // NaN if M is not positive definite: a non-finite state
     m(k, k) = pivot;
     for (int i = k + 1; i < n; ++i) {
       if (k > 0) {

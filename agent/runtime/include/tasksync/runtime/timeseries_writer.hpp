@@ -36,9 +36,6 @@ class TimeseriesWriter {
   void close();
 
  private:
-  template <typename Vec>
-  void write_padded(const Vec& v, int width);
-
   std::FILE* file_;
   std::string path_;
   int m_, n_, p_;
