@@ -188,43 +188,62 @@ Vec2 com_from_joint(const std::vector<PlanarLink>& links, const Vec2Array& e, in
 }
 }  // namespace
 
-MatQQ PlanarArmModel::mass_matrix(const VecQ& q) const {
-  check_size(q, dof(), "q");
+// One pass over the links fills M (if asked) and C qdot + g (if asked) from the same
+// centre-of-mass vectors P_{k,c}, computed once per (k, c).
+void PlanarArmModel::dynamics(const VecQ& q, const VecQ* qdot, MatQQ* mass, VecQ* bias) const {
   const int n = dof();
   const Vec2Array e = link_directions(q);
-  MatQQ m = MatQQ::Zero(n, n);
-  Vec2Array p;  // p[c] = P_{k,c}: computed once per (k, c), not once per entry (c, d)
+  VecQ phi_dot;
+  if (bias) phi_dot = link_rates(*qdot);
+  if (mass) mass->setZero(n, n);
+  if (bias) bias->setZero(n);
+  Vec2Array p;
   for (int k = 0; k < n; ++k) {
     for (int c = 0; c <= k; ++c) p[c] = com_from_joint(links_, e, k, c);
-    // Link k moves with joints 0..k; its angular-velocity Jacobian is ones on those joints.
-    for (int c = 0; c <= k; ++c) {
-      for (int d = 0; d <= c; ++d) {
-        const double value = links_[k].mass * p[c].dot(p[d]) + links_[k].inertia;
-        m(c, d) += value;
-        if (d != c) m(d, c) += value;
+    if (mass) {
+      // Link k moves with joints 0..k; its angular-velocity Jacobian is ones on those joints.
+      for (int c = 0; c <= k; ++c) {
+        for (int d = 0; d <= c; ++d) {
+          const double value = links_[k].mass * p[c].dot(p[d]) + links_[k].inertia;
+          (*mass)(c, d) += value;
+          if (d != c) (*mass)(d, c) += value;
+        }
       }
     }
+    if (bias) {
+      // Acceleration of link k's centre of mass at q'' = 0 (centripetal terms only).
+      Vec2 bias_acc = -0.5 * links_[k].length * phi_dot[k] * phi_dot[k] * e[k];
+      for (int a = 0; a < k; ++a) bias_acc -= links_[a].length * phi_dot[a] * phi_dot[a] * e[a];
+      const Vec2 weight_and_inertial = links_[k].mass * (bias_acc + Vec2(0.0, gravity_));
+      for (int c = 0; c <= k; ++c) (*bias)[c] += perp(p[c]).dot(weight_and_inertial);
+    }
   }
+}
+
+MatQQ PlanarArmModel::mass_matrix(const VecQ& q) const {
+  check_size(q, dof(), "q");
+  MatQQ m;
+  dynamics(q, nullptr, &m, nullptr);
   return m;
 }
 
 VecQ PlanarArmModel::bias_torque(const VecQ& q, const VecQ& qdot) const {
   check_size(q, dof(), "q");
   check_size(qdot, dof(), "qdot");
-  const int n = dof();
-  const Vec2Array e = link_directions(q);
-  const VecQ phi_dot = link_rates(qdot);
-  VecQ tau = VecQ::Zero(n);
-  for (int k = 0; k < n; ++k) {
-    // Acceleration of link k's centre of mass at q'' = 0 (centripetal terms only).
-    Vec2 bias_acc = -0.5 * links_[k].length * phi_dot[k] * phi_dot[k] * e[k];
-    for (int a = 0; a < k; ++a) bias_acc -= links_[a].length * phi_dot[a] * phi_dot[a] * e[a];
-    const Vec2 weight_and_inertial = links_[k].mass * (bias_acc + Vec2(0.0, gravity_));
-    for (int c = 0; c <= k; ++c) {
-      tau[c] += perp(com_from_joint(links_, e, k, c)).dot(weight_and_inertial);
-    }
-  }
+  VecQ tau;
+  dynamics(q, &qdot, nullptr, &tau);
   return tau;
+}
+
+VecQ PlanarArmModel::forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) const {
+  check_size(q, dof(), "q");
+  check_size(qdot, dof(), "qdot");
+  MatQQ m;
+  VecQ bias;
+  dynamics(q, &qdot, &m, &bias);
+  VecQ acceleration = u - bias;
+  cholesky_solve_in_place(m, acceleration);
+  return acceleration;
 }
 
 }  // namespace tasksync

@@ -1,5 +1,6 @@
 #include "tasksync/control/task_space_controller.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,29 @@ void check_gain(const Vec& gain, int expected, const char* name) {
   }
   if (!((gain.array() > 0.0).all() && gain.allFinite())) {
     throw std::invalid_argument(std::string(name) + ": every entry must be positive and finite");
+  }
+}
+
+/// Inverse and determinant of the m x m matrix J J^T by Eigen's closed forms for fixed sizes
+/// (m <= 3), instead of the general LU that the dynamic type would take.
+void invert_small(const MatXX& a, MatXX& inverse, double& determinant) {
+  switch (a.rows()) {
+    case 1:
+      determinant = a(0, 0);
+      inverse(0, 0) = 1.0 / a(0, 0);
+      return;
+    case 2: {
+      const Eigen::Matrix2d fixed = a;
+      determinant = fixed.determinant();
+      inverse = fixed.inverse();
+      return;
+    }
+    default: {
+      const Eigen::Matrix3d fixed = a;
+      determinant = fixed.determinant();
+      inverse = fixed.inverse();
+      return;
+    }
   }
 }
 
@@ -66,9 +90,9 @@ StepStatus TaskSpaceController::compute_output(const ArmState& arm, const Trajec
 
   // eq. (20): J+ = J^T (J J^T)^-1; for n = m this is J^-1 and the projector vanishes (eq. 6).
   const MatXX jjt = j * j.transpose();
-  state.det_jjt = jjt.determinant();
+  MatXX jjt_inv(jjt.rows(), jjt.cols());
+  invert_small(jjt, jjt_inv, state.det_jjt);
   if (!(state.det_jjt > kMinDetJJt)) return std::isfinite(state.det_jjt) ? StepStatus::kSingular : StepStatus::kNonFinite;
-  const MatXX jjt_inv = jjt.inverse();
   const MatQX j_pinv = j.transpose() * jjt_inv;
   // d/dt J+ = J'^T (JJ^T)^-1 - J^T (JJ^T)^-1 (J' J^T + J J'^T) (JJ^T)^-1
   const MatXX jjt_dot = j_dot * j.transpose() + j * j_dot.transpose();

@@ -422,8 +422,8 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
         model.reorder_delay = reorder["delay"].positive_number();
       }
       if (l.has("faults")) model.faults = parse_faults(l["faults"]);
-      const std::optional<std::uint64_t> own_seed =
-          l.has("seed") ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(l["seed"].integer())) : std::nullopt;
+      const bool has_seed = l.has("seed");
+      const std::uint64_t own_seed = has_seed ? static_cast<std::uint64_t>(l["seed"].integer()) : 0;
       std::optional<netem::JitterBufferOptions> buffer;
       if (l.has("buffer")) buffer = parse_buffer(l["buffer"]);
       else if (model.impaired()) buffer = netem::JitterBufferOptions{};  // what arrives is what plays
@@ -443,8 +443,8 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
           s.warnings.push_back(name + ": max dT/dt = " + std::to_string(rate) +
                                " >= 1 violates eq. 22; the paper's guarantees do not hold");
         }
-        model.seed = own_seed ? *own_seed + static_cast<std::uint64_t>(from) : link_seed(s.seed, s.agents[from].id,
-                                                                                            s.agents[to].id);
+        model.seed = has_seed ? own_seed + static_cast<std::uint64_t>(from)
+                              : link_seed(s.seed, s.agents[from].id, s.agents[to].id);
         s.links.push_back({from, to, model, buffer, d});
       }
     }

@@ -34,8 +34,9 @@ class ArmModel {
   /// Ground-truth C(q, qdot) qdot + g(q), size n [N m].
   virtual VecQ bias_torque(const VecQ& q, const VecQ& qdot) const = 0;
 
-  /// Joint accelerations [rad/s^2] under torque u [N m]: M^-1 (u - C q' - g).
-  VecQ forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) const;
+  /// Joint accelerations [rad/s^2] under torque u [N m]: M^-1 (u - C q' - g). Models may
+  /// override it to share work between M and the bias.
+  virtual VecQ forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) const;
 };
 
 }  // namespace tasksync

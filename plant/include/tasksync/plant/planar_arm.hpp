@@ -39,8 +39,12 @@ class PlanarArmModel final : public ArmModel {
                         VecQ& gradient_rate) const override;
   MatQQ mass_matrix(const VecQ& q) const override;
   VecQ bias_torque(const VecQ& q, const VecQ& qdot) const override;
+  VecQ forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) const override;
 
  private:
+  /// M(q) and/or C(q, qdot) qdot + g(q), whichever pointer is set (qdot needed for the bias).
+  void dynamics(const VecQ& q, const VecQ* qdot, MatQQ* mass, VecQ* bias) const;
+
   std::vector<PlanarLink> links_;
   double gravity_;
 };
