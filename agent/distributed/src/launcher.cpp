@@ -24,6 +24,9 @@ struct Child {
   bool done = false;
 };
 
+/// How long children get to leave by themselves before they are made to.
+constexpr std::chrono::milliseconds kGrace{5000};
+
 volatile sig_atomic_t g_signal = 0;
 void on_signal(int sig) { g_signal = sig; }
 
@@ -75,16 +78,23 @@ void signal_all(std::vector<Child>& children, int sig) {
   }
 }
 
-/// SIGTERM to every child still running, SIGKILL after a grace period: nobody is left behind.
-void stop_all(std::vector<Child>& children) {
-  signal_all(children, SIGTERM);
-  for (int waited = 0; waited < 100; ++waited) {
+/// Reaps children for up to `grace`; true once none is left running.
+bool wait_for_exit(std::vector<Child>& children, std::chrono::milliseconds grace) {
+  const auto until = std::chrono::steady_clock::now() + grace;
+  for (;;) {
     reap(children);
     bool running = false;
     for (const Child& c : children) running = running || !c.done;
-    if (!running) return;
+    if (!running) return true;
+    if (std::chrono::steady_clock::now() > until) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+}
+
+/// SIGTERM to every child still running, SIGKILL after a grace period: nobody is left behind.
+void stop_all(std::vector<Child>& children) {
+  signal_all(children, SIGTERM);
+  if (wait_for_exit(children, kGrace)) return;
   signal_all(children, SIGKILL);
   for (Child& c : children) {
     if (!c.done) {
@@ -146,13 +156,7 @@ int run_launcher(const LaunchOptions& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   // Agents leave after the coordinator's STOP; give them a moment, then make sure.
-  for (int waited = 0; waited < 100; ++waited) {
-    reap(children);
-    bool running = false;
-    for (const Child& c : children) running = running || !c.done;
-    if (!running) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  wait_for_exit(children, kGrace);
   stop_all(children);
   for (const Child& c : children) {
     if (c.status != 0 && failed_part.empty()) failed_part = c.name + " exited with status " + std::to_string(c.status);
