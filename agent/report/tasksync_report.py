@@ -120,20 +120,25 @@ def neighbour_pairs(run):
 
 
 def sync_errors_figure(runs, written):
-    """Fig. 6 / 7 / 9a: per-axis sync errors X_b - X_a between neighbours; a second run dashed."""
+    """Fig. 6 / 7 / 9a: per-axis sync errors X_b - X_a between neighbours, whole run (left) and
+    from 5 s on (right, where the laws differ); a second run dashed."""
     base = runs[0]
-    fig, axes = plt.subplots(base.task_dim, 1, figsize=(8, 2.6 * base.task_dim), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(base.task_dim, 2, figsize=(11, 2.6 * base.task_dim), sharex="col", squeeze=False)
     for style, run in zip(("-", "--"), runs):
         for axis in range(base.task_dim):
-            ax = axes[axis][0]
             for n, (a, b) in enumerate(neighbour_pairs(run)):
+                t = run.agents[a]["t"]
                 error = run.agents[b][f"x{axis}"] - run.agents[a][f"x{axis}"]
-                ax.plot(run.agents[a]["t"], error, style, lw=1, color=f"C{n}",
-                        label=f"{b}-{a}" + (f", {run.summary['sync_law']}" if len(runs) > 1 else ""))
-            ax.set_ylabel(f"{AXES[axis]}$_b$ - {AXES[axis]}$_a$ [m]")
-    axes[-1][0].set_xlabel("t [s]")
-    axes[0][0].legend(fontsize=7, ncol=2)
-    axes[0][0].set_title("Synchronization errors\n" + " vs ".join(r.label for r in runs))
+                label = f"{b}-{a}" + (f", {run.summary['sync_law']}" if len(runs) > 1 else "")
+                axes[axis][0].plot(t, error, style, lw=1, color=f"C{n}", label=label)
+                late = t >= 5.0
+                axes[axis][1].plot(t[late], error[late], style, lw=1, color=f"C{n}", label=label)
+            axes[axis][0].set_ylabel(f"{AXES[axis]}$_b$ - {AXES[axis]}$_a$ [m]")
+    for col in range(2):
+        axes[-1][col].set_xlabel("t [s]")
+    axes[0][1].set_title("from t = 5 s")
+    axes[0][1].legend(fontsize=7, ncol=2)
+    fig.suptitle("Synchronization errors\n" + " vs ".join(r.label for r in runs))
     save(fig, base.dir, "sync_errors", written)
 
 
