@@ -124,6 +124,24 @@ TEST(Distributed, RealtimeClockConverges) {
   }
 }
 
+// Over real DDS on the wall clock, with jitter that reorders and 5 % loss: the jitter buffer keeps
+// the effective delay's rate <= 1 on every link (eq. 22's premise) and eq. 25 stays bounded.
+TEST(Distributed, RealtimeJitterBufferKeepsEq22) {
+  const test::TempDir dir;
+  const auto run = run_tasksync("run " + scenario_path("paper-sim-delay25-jitter.yaml") +
+                                " --set duration=10 --clock realtime --run-id " + run_id("rtjitter") + " --out " +
+                                dir.path().string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const nlohmann::json s = test::read_json(dir.path() / "summary.json");
+  for (const auto& link : s["links"]) {
+    EXPECT_LE(link["effective_delay_rate_max"].get<double>(), 1.0 + 1e-9) << link;
+    EXPECT_GT(link["lost"].get<long>(), 0.03 * 10001) << link;  // the modelled 5 %
+  }
+  for (const auto& [id, agent] : s["agents"].items()) {
+    EXPECT_LT(agent["tracking_error_final"].get<double>(), 5e-2) << "agent " << id;
+  }
+}
+
 TEST(Distributed, InterruptLeavesNoProcessAndAnIncompleteSummary) {
   const test::TempDir dir;
   const std::string id = run_id("interrupt");
