@@ -192,6 +192,8 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "N agent processes + coordinator on this host over DDS");
   distributed(run);
   run->add_option("--out", out, "output directory (default runs/<scenario name>)");
+  run->add_option("--status-port", process.status_port,
+                  "serve the coordinator's /status and /metrics on 127.0.0.1 at this port (0: any free port)");
   run->add_option("--agent-wrapper", launch_options.agent_wrapper,
                   "command prefix for each agent process, e.g. 'taskset -c 1'");
   int agent_id = 0;
@@ -201,6 +203,8 @@ int main(int argc, char** argv) {
   CLI::App* coordinator = app.add_subcommand("coordinator", "collects telemetry, writes the outputs");
   distributed(coordinator);
   coordinator->add_option("--out", out, "output directory")->required();
+  coordinator->add_option("--status-port", process.status_port,
+                          "serve /status and /metrics on 127.0.0.1 at this port (0: any free port)");
 
   try {
     app.parse(argc, argv);

@@ -5,3 +5,10 @@ target_link_libraries(tasksync_bench PRIVATE tasksync::runtime benchmark::benchm
 # Scenario folder for the Table I arms; the TASKSYNC_SCENARIOS environment variable overrides it.
 target_compile_definitions(tasksync_bench
   PRIVATE TASKSYNC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+
+# Receive path of an impaired link (shim + jitter buffer, AgentNode over ideal and buffered
+# links). A separate binary because it replaces the global operator new with a counting one.
+add_executable(tasksync_netem_bench netem_bench.cpp)
+target_link_libraries(tasksync_netem_bench PRIVATE tasksync::runtime benchmark::benchmark)
+target_compile_definitions(tasksync_netem_bench
+  PRIVATE TASKSYNC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")

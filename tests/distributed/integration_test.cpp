@@ -4,6 +4,9 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -18,6 +21,25 @@ namespace {
 
 using test::run_tasksync;
 using test::scenario_path;
+
+/// GET http://127.0.0.1:port/path with a plain socket; the whole response, or "" on failure.
+std::string http_get(int port, const std::string& path) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string response;
+  if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0) {
+    const std::string request = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+    if (write(fd, request.data(), request.size()) == static_cast<ssize_t>(request.size())) {
+      char buffer[4096];
+      for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) > 0;) response.append(buffer, static_cast<size_t>(n));
+    }
+  }
+  close(fd);
+  return response;
+}
 
 std::string run_id(const std::string& test) { return "it" + test + std::to_string(getpid()); }
 
@@ -140,6 +162,39 @@ TEST(Distributed, RealtimeJitterBufferKeepsEq22) {
   for (const auto& [id, agent] : s["agents"].items()) {
     EXPECT_LT(agent["tracking_error_final"].get<double>(), 5e-2) << "agent " << id;
   }
+}
+
+// The coordinator's live view during a run: JSON at /status, Prometheus text at /metrics.
+TEST(Distributed, LiveViewServesStatusAndMetrics) {
+  const test::TempDir dir;
+  const int port = 20000 + getpid() % 20000;
+  const std::string id = run_id("live");
+  const std::vector<std::string> argv{TASKSYNC_BIN, "run", scenario_path("paper-sim-delay25.yaml"), "--set",
+                                      "duration=6", "--clock", "realtime", "--run-id", id, "--status-port",
+                                      std::to_string(port), "--out", dir.path().string()};
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  const std::string metrics = http_get(port, "/metrics");
+  const std::string status = http_get(port, "/status");
+  const std::string missing = http_get(port, "/nothing");
+  int raw = 0;
+  ASSERT_EQ(waitpid(pid, &raw, 0), pid);
+  EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0);
+  EXPECT_NE(metrics.find("200 OK"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("# TYPE tasksync_sync_error_meters gauge"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("tasksync_sync_error_meters{a=\"1\",b=\"2\"}"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("tasksync_tracking_error_meters{agent=\"4\"}"), std::string::npos) << metrics;
+  const size_t body = status.find("\r\n\r\n");
+  ASSERT_NE(body, std::string::npos) << status;
+  const nlohmann::json live = nlohmann::json::parse(status.substr(body + 4));
+  EXPECT_GT(live["t"].get<double>(), 0.5);
+  EXPECT_LT(live["t"].get<double>(), 6.0);
+  EXPECT_EQ(live["pairs"].size(), 4u);
+  EXPECT_NE(missing.find("404"), std::string::npos);
 }
 
 TEST(Distributed, InterruptLeavesNoProcessAndAnIncompleteSummary) {

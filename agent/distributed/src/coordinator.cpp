@@ -4,8 +4,11 @@
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
+#include <cmath>
 #include <cstdio>
+#include <memory>
 
+#include "tasksync/distributed/status_server.hpp"
 #include "tasksync/distributed/wire.hpp"
 #include "tasksync/runtime/run_recorder.hpp"
 #include "tasksync/runtime/simulator.hpp"
@@ -27,7 +30,10 @@ class TelemetrySink final : public transport::Sink {
  public:
   TelemetrySink(const Scenario& s, RunRecorder& recorder)
       : s_(s), recorder_(recorder), n_(s.agents.size()), capacity_(history_capacity(s)),
-        slots_(capacity_ * n_), filled_(capacity_, 0), reports_(n_) {}
+        slots_(capacity_ * n_), filled_(capacity_, 0), reports_(n_), incoming_(n_),
+        effective_now(s.links.size(), std::nan("")) {
+    for (std::size_t l = 0; l < s.links.size(); ++l) incoming_[s.links[l].to].push_back(static_cast<int>(l));
+  }
 
   void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
     if (!wire::parse_telemetry(bytes, codec_)) {
@@ -60,7 +66,11 @@ class TelemetrySink final : public transport::Sink {
       return;
     }
     const std::size_t ring = step.step % capacity_;
-    slots_[ring * n_ + wire::agent_index(s_, step.agent)] = step;
+    const int agent = wire::agent_index(s_, step.agent);
+    slots_[ring * n_ + agent] = step;
+    for (std::size_t slot = 0; slot < incoming_[agent].size(); ++slot) {
+      effective_now[incoming_[agent][slot]] = step.effective_delay[static_cast<int>(slot)];
+    }
     ++filled_[ring];
     for (std::size_t r = next_step % capacity_; filled_[r] == n_; r = next_step % capacity_) {
       recorder_.record(std::span(slots_).subspan(r * n_, n_));
@@ -80,6 +90,7 @@ class TelemetrySink final : public transport::Sink {
   long next_step = 0;  ///< first step not yet recorded
   long invalid = 0, dropped = 0;
   std::string failure;
+  std::vector<double> effective_now;  ///< per link: the newest T^ reported [s]
 
  private:
   const Scenario& s_;
@@ -88,6 +99,7 @@ class TelemetrySink final : public transport::Sink {
   std::vector<StepTelemetry> slots_;
   std::vector<std::size_t> filled_;
   std::vector<std::optional<wire::AgentReport>> reports_;
+  std::vector<std::vector<int>> incoming_;  ///< per agent: its incoming link indices, in order
   wire::Codec codec_;
   StepTelemetry step_;
 };
@@ -128,6 +140,58 @@ void publish_control(transport::Transport& net, const std::string& run_id, wire:
   net.flush();
 }
 
+/// The live view: JSON for /status, Prometheus text for /metrics.
+std::pair<std::string, std::string> live_view(const std::string& target, const Scenario& s,
+                                              const RunMetrics& metrics, const TelemetrySink& telemetry) {
+  if (target == "/status") {
+    nlohmann::json pairs = nlohmann::json::array(), agents = nlohmann::json::object(), links = nlohmann::json::array();
+    for (const auto& p : metrics.pair_errors_now()) pairs.push_back({{"a", p.a}, {"b", p.b}, {"sync_error", p.error}});
+    for (const auto& [id, e] : metrics.tracking_errors_now()) agents[std::to_string(id)] = {{"tracking_error", e}};
+    for (std::size_t l = 0; l < s.links.size(); ++l) {
+      const double d = telemetry.effective_now[l];
+      links.push_back({{"from", s.agents[s.links[l].from].id}, {"to", s.agents[s.links[l].to].id},
+                       {"effective_delay", std::isnan(d) ? nlohmann::json(nullptr) : nlohmann::json(d)}});
+    }
+    const nlohmann::json status = {{"scenario", s.name}, {"t", metrics.last_time()}, {"duration", s.duration},
+                                   {"steps_recorded", telemetry.next_step}, {"worst_sync_error", metrics.worst_sync_error()},
+                                   {"pairs", pairs}, {"agents", agents}, {"links", links},
+                                   {"telemetry_dropped", telemetry.dropped}, {"telemetry_invalid", telemetry.invalid}};
+    return {status.dump(2) + "\n", "application/json"};
+  }
+  if (target == "/metrics") {
+    std::string out;
+    auto gauge = [&out](const char* name, const char* help) {
+      out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " gauge\n";
+    };
+    auto sample = [&out](const std::string& series, double value) {
+      char number[32];
+      std::snprintf(number, sizeof number, "%.9g", value);
+      out += series + " " + number + "\n";
+    };
+    gauge("tasksync_time_seconds", "scenario time of the last recorded step");
+    sample("tasksync_time_seconds", metrics.last_time());
+    gauge("tasksync_sync_error_meters", "|X_b - X_a| of a neighbour pair at the last recorded step");
+    for (const auto& p : metrics.pair_errors_now()) {
+      sample("tasksync_sync_error_meters{a=\"" + std::to_string(p.a) + "\",b=\"" + std::to_string(p.b) + "\"}", p.error);
+    }
+    gauge("tasksync_tracking_error_meters", "|X - X_d| of an agent at the last recorded step");
+    for (const auto& [id, e] : metrics.tracking_errors_now()) {
+      sample("tasksync_tracking_error_meters{agent=\"" + std::to_string(id) + "\"}", e);
+    }
+    gauge("tasksync_link_effective_delay_seconds", "age of the sample the receiver's sync law used");
+    for (std::size_t l = 0; l < s.links.size(); ++l) {
+      if (std::isnan(telemetry.effective_now[l])) continue;
+      sample("tasksync_link_effective_delay_seconds{from=\"" + std::to_string(s.agents[s.links[l].from].id) +
+                 "\",to=\"" + std::to_string(s.agents[s.links[l].to].id) + "\"}",
+             telemetry.effective_now[l]);
+    }
+    gauge("tasksync_telemetry_dropped", "telemetry samples the coordinator could not place");
+    sample("tasksync_telemetry_dropped", static_cast<double>(telemetry.dropped));
+    return {out, "text/plain; version=0.0.4"};
+  }
+  return {"", ""};
+}
+
 }  // namespace
 
 int run_coordinator(const ProcessOptions& options, const std::filesystem::path& out_dir) {
@@ -144,6 +208,14 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   RunRecorder recorder(scenario, out_dir);
   TelemetrySink telemetry(scenario, recorder);
   ReadySink ready(scenario, options.run_id);
+  std::unique_ptr<StatusServer> status_server;
+  if (options.status_port >= 0) {
+    status_server = std::make_unique<StatusServer>(io, static_cast<unsigned short>(options.status_port),
+                                            [&](const std::string& target) {
+                                              return live_view(target, scenario, recorder.metrics(), telemetry);
+                                            });
+    std::fprintf(stderr, "coordinator: live view at http://127.0.0.1:%u/status and /metrics\n", status_server->port());
+  }
 
   std::string failure;
   auto give_up_at = std::chrono::steady_clock::now() + options.timeout;

@@ -124,6 +124,7 @@ int run_launcher(const LaunchOptions& o) {
     std::vector<std::string> argv{self, "coordinator"};
     for (const std::string& a : common_args(o.process)) argv.push_back(a);
     argv.insert(argv.end(), {"--out", o.out_dir.string()});
+    if (o.process.status_port >= 0) argv.insert(argv.end(), {"--status-port", std::to_string(o.process.status_port)});
     children.push_back({"coordinator", spawn(argv)});
     for (const AgentSpec& agent : scenario.agents) {
       std::vector<std::string> args = wrapper;

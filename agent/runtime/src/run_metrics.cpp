@@ -80,6 +80,7 @@ void RunMetrics::record_step(double t, std::span<const AgentSample> agents, cons
   for (PairTrack& pair : pairs_) {
     const double error = (agents[pair.b].x - agents[pair.a].x).norm();
     worst_sync_error_ = std::max(worst_sync_error_, error);
+    pair.last = error;
     pair.sq_sum += error * error;
     ++pair.count;
     if (after_5) {
@@ -95,6 +96,18 @@ void RunMetrics::record_step(double t, std::span<const AgentSample> agents, cons
     settle_candidate_ = t;
   }
   last_t_ = t;
+}
+
+std::vector<RunMetrics::PairNow> RunMetrics::pair_errors_now() const {
+  std::vector<PairNow> out;
+  for (const PairTrack& p : pairs_) out.push_back({agents_[p.a].id, agents_[p.b].id, p.last});
+  return out;
+}
+
+std::vector<std::pair<int, double>> RunMetrics::tracking_errors_now() const {
+  std::vector<std::pair<int, double>> out;
+  for (const AgentTrack& a : agents_) out.emplace_back(a.id, a.tracking_final);
+  return out;
 }
 
 nlohmann::json RunMetrics::summary() const {

@@ -26,6 +26,9 @@ struct ProcessOptions {
   std::string dds_config;              ///< Cyclone XML; empty: CYCLONEDDS_URI or loopback
   /// How long to wait for discovery, START, or a neighbour's sample before giving up.
   std::chrono::seconds timeout{60};
+  /// Coordinator: serve /status and /metrics on 127.0.0.1 at this port (0: any free one, printed);
+  /// -1: no status endpoint.
+  int status_port = -1;
 };
 
 /// Transport options for a process with these roles.

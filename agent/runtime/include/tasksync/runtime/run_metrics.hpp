@@ -49,6 +49,14 @@ class RunMetrics {
 
   /// Largest |X_b - X_a| over the neighbour pairs at the last recorded step [m].
   double worst_sync_error() const { return worst_sync_error_; }
+  /// The live view (`/status`, `/metrics`): the last step's value per pair and per agent.
+  struct PairNow {
+    int a, b;       ///< agent ids
+    double error;   ///< |X_b - X_a| [m]
+  };
+  std::vector<PairNow> pair_errors_now() const;
+  /// Agent id and |X - X_d| [m] at the last recorded step.
+  std::vector<std::pair<int, double>> tracking_errors_now() const;
   double last_time() const { return last_t_; }
 
   /// summary.json without the run-level keys the caller adds (mode, clock, wall_seconds, ...).
@@ -59,13 +67,13 @@ class RunMetrics {
     int id = 0;
     double tracking_final = 0, tracking_max_after_10 = -1, tracking_sq_after_5 = 0;
     long count_after_5 = 0;
-    double det_initial = 0, det_final = 0;
+    double det_initial = 0, det_final = 0;  // tracking_final doubles as the live value
     VecQ q_final;
     bool started = false;
   };
   struct PairTrack {
     int a = 0, b = 0;  ///< agent indices
-    double sq_sum = 0, sq_sum_after_5 = 0, max_after_10 = -1;
+    double sq_sum = 0, sq_sum_after_5 = 0, max_after_10 = -1, last = 0;
     long count = 0, count_after_5 = 0;
   };
   struct LinkTrack {
