@@ -122,6 +122,7 @@ TEST_F(PaperClaims, JitterBufferKeepsEq22WhereArrivalOrderBreaksIt) {
   EXPECT_LE(worst(buffered["links"], "effective_delay_rate_max"), 1.0 + 1e-9);
   for (const auto& link : buffered["links"]) {
     EXPECT_GT(link["lost"].get<long>(), 0.03 * 20001) << link;  // the 5 % Bernoulli loss happened
+    EXPECT_GT(link["reordered"].get<long>(), 0.5 * 20001) << link;  // sigma 20 ms reorders 1 ms spacing
     EXPECT_LT(link["late_dropped"].get<long>(), 0.01 * 20001) << link;
   }
   const nlohmann::json& naive = run("arrival-order").summary;

@@ -266,6 +266,7 @@ int run_agent(const ProcessOptions& options, int id) {
     link->set_effective_max(r.effective_max);
     link->set_effective_rate_max(r.effective_rate_max);
     link->set_gaps(r.gaps);
+    link->set_reordered(r.counts.reordered);
     link->set_delay_p50(r.delay_p50);
     link->set_delay_p99(r.delay_p99);
     link->set_delay_max(r.delay_max);

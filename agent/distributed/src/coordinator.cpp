@@ -278,6 +278,7 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
         r.counts.late_dropped = static_cast<long>(l.late_dropped());
         r.counts.duplicates = static_cast<long>(l.duplicates());
         r.counts.invalid = static_cast<long>(l.invalid());
+        r.counts.reordered = static_cast<long>(l.reordered());
         r.delay_p50 = l.delay_p50();
         r.delay_p99 = l.delay_p99();
         r.delay_max = l.delay_max();

@@ -24,7 +24,7 @@ AgentNode::AgentNode(const Scenario& scenario, int index)
     histories_.emplace_back(link.buffer ? 2 : capacity);
     buffered_.push_back(link.buffer ? std::make_unique<BufferedLink>(BufferedLink{
                                           netem::LinkModel(link.model), netem::Shim<VecX>(2 * capacity),
-                                          netem::JitterBuffer<VecX>(*link.buffer, capacity)})
+                                          netem::JitterBuffer<VecX>(*link.buffer, capacity), -1})
                                     : nullptr);
     newest_step_.push_back(-1);
     previous_effective_.push_back(std::nan(""));
@@ -136,6 +136,8 @@ double AgentNode::read_buffered(int slot, double t) {
   LinkReport& report = reports_[slot];
   link.shim.release(t, [&](const netem::TimedSample<VecX>& s) {
     report.delay.add(t - s.send_time);  // release - send
+    if (s.step < link.last_released_step) ++report.counts.reordered;
+    link.last_released_step = std::max(link.last_released_step, s.step);
     switch (link.buffer.push(s.step, s.send_time, s.value, t)) {
       case netem::JitterBuffer<VecX>::Push::kAccepted: break;
       case netem::JitterBuffer<VecX>::Push::kDuplicate: ++report.counts.duplicates; break;

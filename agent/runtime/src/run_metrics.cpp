@@ -156,7 +156,8 @@ nlohmann::json RunMetrics::summary() const {
                      {"lost", l.result.counts.lost},
                      {"late_dropped", l.result.counts.late_dropped},
                      {"duplicates", l.result.counts.duplicates},
-                     {"invalid", l.result.counts.invalid}});
+                     {"invalid", l.result.counts.invalid},
+                     {"reordered", l.result.counts.reordered}});
   }
   return {{"agents", agents},
           {"pairs", pairs},

@@ -99,6 +99,7 @@ class AgentNode {
     netem::LinkModel model;
     netem::Shim<VecX> shim;
     netem::JitterBuffer<VecX> buffer;
+    long last_released_step = -1;
   };
 
   const Scenario& scenario_;

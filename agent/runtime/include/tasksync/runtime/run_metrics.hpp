@@ -22,6 +22,7 @@ struct AgentSample {
 /// Sample counts of one directed link.
 struct LinkCounts {
   long sent = 0, received = 0, lost = 0, late_dropped = 0, duplicates = 0, invalid = 0;
+  long reordered = 0;  ///< released after a sample sent later than it
 };
 
 /// What the receiver measured on one directed link over the run.
