@@ -5,6 +5,11 @@
 #
 #   deploy/bench.sh [RUNS] [OUT]    RUNS scenario runs (default 11), OUT (default runs/bench)
 #
+# Then deploy/bench-distributed.sh (raw results in OUT/distributed): the receive path (shim +
+# jitter buffer), `tasksync run` on the virtual clock (4 agents, rings of 8/16/32), the real-time
+# clock's loop lateness and the exchange latency against ddsperf. DISTRIBUTED=0 skips it; its own
+# variables (RUNS_DISTRIBUTED -> its RUNS, RING_SIZES, RT_RUNS, ...) are passed through.
+#
 # By default it builds with deploy/build.sh into build/. BUILD_DIR=DIR builds into DIR instead
 # (same configuration, JOBS parallel jobs, default nproc), e.g. to leave a shared build/ alone.
 set -euo pipefail
@@ -16,7 +21,7 @@ if [ -n "${BUILD_DIR:-}" ]; then
   build=$BUILD_DIR
   "$root/deploy/install-deps.sh"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" -j"${JOBS:-$(nproc)}" --target tasksync tasksync_bench
+  cmake --build "$build" -j"${JOBS:-$(nproc)}" --target tasksync tasksync_bench tasksync_netem_bench
 else
   build=$root/build
   "$root/deploy/build.sh"
@@ -79,3 +84,10 @@ echo
 echo "== targets"
 echo "one 3-link agent step <= 3000 ns: ${step_ns:-?} ns, $(verdict "$step_ns" 3000)"
 echo "20 s scenario <= 0.2 s wall (>= 100x real time): $wall s, $(verdict "$wall" 0.2)"
+
+# ---- distributed runtime and receive path (deploy/bench-distributed.sh) ----------------------
+if [ "${DISTRIBUTED:-1}" != 0 ]; then
+  echo
+  echo "==== deploy/bench-distributed.sh"
+  BUILD_DIR=$build RUNS=${RUNS_DISTRIBUTED:-5} "$root/deploy/bench-distributed.sh" "$out/distributed"
+fi

@@ -61,6 +61,19 @@ double DelayModel::at(double t) const {
   return value;
 }
 
+double DelayModel::rate(double t) const {
+  if (!trace_.empty()) {
+    if (t <= trace_.front().t || t >= trace_.back().t) return 0.0;
+    const auto next = std::upper_bound(trace_.begin(), trace_.end(), t,
+                                       [](double value, const TracePoint& p) { return value < p.t; });
+    const TracePoint& a = *(next - 1);
+    return (next->delay - a.delay) / (next->t - a.t);
+  }
+  double value = 0.0;
+  for (const SinusoidTerm& term : terms_) value += term.amplitude * term.omega * std::cos(term.omega * t + term.phase);
+  return value;
+}
+
 double DelayModel::lower_bound() const {
   if (!trace_.empty()) {
     return std::min_element(trace_.begin(), trace_.end(), [](auto& a, auto& b) { return a.delay < b.delay; })->delay;

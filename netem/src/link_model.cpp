@@ -93,16 +93,21 @@ bool LinkModel::gilbert_elliott_lost(long step) {
 }
 
 double LinkModel::base_due(double send_time) const {
-  // t = s + T(t) + steps(t): a contraction while dT/dt < 1; a few iterations reach rounding.
-  double t = send_time + spec_.delay.at(send_time);
-  for (int k = 0; k < 50; ++k) {
+  // Solve f(t) = t - T(t) - steps(t) - s = 0 by Newton's method (f' = 1 - dT/dt > 0 while
+  // eq. 22 holds); delay steps are piecewise constant, so a step edge may need a few extra rounds.
+  auto extra_at = [this](double t) {
     double extra = 0.0;
     for (const LinkFault& f : spec_.faults) {
       if (f.kind == LinkFault::Kind::kDelayStep && t >= f.start && t <= f.end) extra += f.extra_delay;
     }
-    const double next = send_time + spec_.delay.at(t) + extra;
-    if (std::abs(next - t) < 1e-12) return next;
-    t = next;
+    return extra;
+  };
+  double t = send_time + spec_.delay.at(send_time) + extra_at(send_time);
+  for (int k = 0; k < 50; ++k) {
+    const double residual = t - spec_.delay.at(t) - extra_at(t) - send_time;
+    if (std::abs(residual) < 1e-12) break;
+    const double slope = 1.0 - spec_.delay.rate(t);
+    t -= slope > 0.05 ? residual / slope : residual;  // fixed-point step where Newton is unsafe
   }
   return t;
 }
@@ -121,7 +126,8 @@ Arrival LinkModel::fate(long step, double send_time) {
   const JitterModel& j = spec_.jitter;
   if (j.kind != JitterModel::Kind::kNone) {
     const double rho = j.correlation;
-    jitter = rho * (step > 0 ? jitter_draw(step - 1) : 0.0) + std::sqrt(1.0 - rho * rho) * jitter_draw(step);
+    jitter = jitter_draw(step);
+    if (rho > 0.0) jitter = rho * (step > 0 ? jitter_draw(step - 1) : 0.0) + std::sqrt(1.0 - rho * rho) * jitter;
     jitter = std::clamp(jitter, j.kind == JitterModel::Kind::kPareto ? 0.0 : -j.bound, j.bound);
   }
   a.due = std::max(send_time, base_due(send_time) + jitter);  // never before it was sent

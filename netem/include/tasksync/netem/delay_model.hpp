@@ -30,6 +30,8 @@ class DelayModel {
 
   /// T(t) [s] at receiving time t [s].
   double at(double t) const;
+  /// dT/dt at t (a trace: the slope of the segment holding t; 0 beyond its ends).
+  double rate(double t) const;
   /// Long-run mean of T [s] (a trace: its time average).
   double mean() const;
   /// Lower and upper bounds of T over all t [s] (sinusoids: offset -/+ sum |a_k|).

@@ -49,20 +49,25 @@ class JitterBuffer {
   Push push(long step, double send_time, const Value& value, double now) {
     remember_delay(now, now - send_time);
     if (options_.arrival_order) {
-      if (!samples_.empty() && samples_.back().step == step) return Push::kDuplicate;
+      if (samples_.size() > begin_ && samples_.back().step == step) return Push::kDuplicate;
       samples_.clear();
+      begin_ = 0;
       samples_.push_back({step, send_time, value});
       return Push::kAccepted;
     }
     if (played_ && step <= played_step_) return step == played_step_ ? Push::kDuplicate : Push::kLate;
-    auto at = std::lower_bound(samples_.begin(), samples_.end(), step,
-                               [](const Entry& e, long s) { return e.step < s; });
+    auto at = position_of(step);
     if (at != samples_.end() && at->step == step) return Push::kDuplicate;
     if (samples_.size() == samples_.capacity()) {
-      if (at == samples_.begin()) return Push::kLate;  // older than everything kept
-      samples_.erase(samples_.begin());
-      at = std::lower_bound(samples_.begin(), samples_.end(), step,
-                            [](const Entry& e, long s) { return e.step < s; });
+      if (begin_ > 0) {  // reclaim the played prefix
+        samples_.erase(samples_.begin(), first());
+        begin_ = 0;
+      } else if (at == first()) {
+        return Push::kLate;  // older than everything kept
+      } else {
+        samples_.erase(samples_.begin());  // drop the oldest
+      }
+      at = position_of(step);
     }
     samples_.insert(at, {step, send_time, value});
     return Push::kAccepted;
@@ -73,9 +78,9 @@ class JitterBuffer {
   bool read(double now, Value& out, double& effective_delay) {
     const double horizon = now - playout(now);
     // Newest sample sent at or before the horizon.
-    auto after = std::upper_bound(samples_.begin(), samples_.end(), horizon,
+    auto after = std::upper_bound(first(), samples_.end(), horizon,
                                   [](double t, const Entry& e) { return t < e.send_time; });
-    if (after == samples_.begin()) {
+    if (after == first()) {
       ++gaps_;
       return false;
     }
@@ -92,16 +97,16 @@ class JitterBuffer {
       ++gaps_;
       return false;
     }
-    // Played: drop what lies before `base` (never needed again), keep base for interpolation.
+    // Played: what lies before `base` is never needed again (base stays, for interpolation).
     played_ = true;
     played_step_ = base.step;
-    samples_.erase(samples_.begin(), after - 1);
+    begin_ = static_cast<std::size_t>((after - 1) - samples_.begin());
     track_rate(now, effective_delay);
     return true;
   }
 
   long gaps() const { return gaps_; }
-  std::size_t samples_held() const { return samples_.size(); }
+  std::size_t samples_held() const { return samples_.size() - begin_; }
   /// The playout delay P in force [s].
   double playout_delay() const { return adaptive_playout_; }
   /// Largest dT^/dt between consecutive successful reads (eq. 22 asks < 1).
@@ -113,6 +118,12 @@ class JitterBuffer {
     double send_time;
     Value value;
   };
+  /// Kept samples are samples_[begin_..): the played prefix is skipped, not shifted, until the
+  /// room is needed.
+  typename std::vector<Entry>::iterator first() { return samples_.begin() + static_cast<std::ptrdiff_t>(begin_); }
+  typename std::vector<Entry>::iterator position_of(long step) {
+    return std::lower_bound(first(), samples_.end(), step, [](const Entry& e, long s) { return e.step < s; });
+  }
   /// Sliding-window maximum of the release delays (a monotonic ring: delays decrease from front).
   void remember_delay(double now, double delay) {
     if (!options_.adaptive) return;
@@ -156,6 +167,7 @@ class JitterBuffer {
 
   JitterBufferOptions options_;
   std::vector<Entry> samples_;
+  std::size_t begin_ = 0;
   std::vector<Delay> recent_;
   std::size_t recent_head_ = 0, recent_size_ = 0;
   bool has_playout_ = false;
