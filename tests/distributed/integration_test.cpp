@@ -41,6 +41,17 @@ std::string http_get(int port, const std::string& path) {
   return response;
 }
 
+/// Starts the tasksync binary in the background; its pid, or -1.
+pid_t start_tasksync(const std::vector<std::string>& arguments) {
+  std::vector<std::string> argv{TASKSYNC_BIN};
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  return posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ) == 0 ? pid : -1;
+}
+
 std::string run_id(const std::string& test) { return "it" + test + std::to_string(getpid()); }
 
 std::string read_file(const std::filesystem::path& file) {
@@ -169,14 +180,10 @@ TEST(Distributed, LiveViewServesStatusAndMetrics) {
   const test::TempDir dir;
   const int port = 20000 + getpid() % 20000;
   const std::string id = run_id("live");
-  const std::vector<std::string> argv{TASKSYNC_BIN, "run", scenario_path("paper-sim-delay25.yaml"), "--set",
-                                      "duration=6", "--clock", "realtime", "--run-id", id, "--status-port",
-                                      std::to_string(port), "--out", dir.path().string()};
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ), 0);
+  const pid_t pid = start_tasksync({"run", scenario_path("paper-sim-delay25.yaml"), "--set", "duration=6", "--clock",
+                                     "realtime", "--run-id", id, "--status-port", std::to_string(port), "--out",
+                                     dir.path().string()});
+  ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::seconds(3));
   const std::string metrics = http_get(port, "/metrics");
   const std::string status = http_get(port, "/status");
@@ -200,13 +207,9 @@ TEST(Distributed, LiveViewServesStatusAndMetrics) {
 TEST(Distributed, InterruptLeavesNoProcessAndAnIncompleteSummary) {
   const test::TempDir dir;
   const std::string id = run_id("interrupt");
-  const std::vector<std::string> argv{TASKSYNC_BIN, "run", scenario_path("paper-sim-delay25.yaml"),
-                                      "--clock", "realtime", "--run-id", id, "--out", dir.path().string()};
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ), 0);
+  const pid_t pid = start_tasksync({"run", scenario_path("paper-sim-delay25.yaml"), "--clock", "realtime", "--run-id",
+                                     id, "--out", dir.path().string()});
+  ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::seconds(4));
   EXPECT_EQ(processes_mentioning(id), 6);  // launcher, coordinator, 4 agents
   kill(pid, SIGINT);                       // as Ctrl-C, to the launcher
