@@ -40,7 +40,8 @@ AgentNode::AgentNode(const Scenario& scenario, int index)
 
 StepStatus AgentNode::begin_step(long k, OutputSample& out) {
   const double t = k * scenario_.dt;
-  const StepStatus status = core_.compute_output(scenario_.trajectory.at(t));
+  desired_ = scenario_.trajectory.at(t);
+  const StepStatus status = core_.compute_output(desired_);
   out.sender = core_.id();
   out.step = k;
   out.send_time = t;
@@ -180,7 +181,7 @@ void AgentNode::finish_step(long k, bool last, StepTelemetry& out) {
   out.t = t;
   out.status = StepStatus::kOk;
   out.x = st.x;
-  out.xd = scenario_.trajectory.at(t).x;
+  out.xd = desired_.x;
   out.r = st.r;
   out.tau = st.tau;
   out.q = core_.arm().q;

@@ -112,6 +112,7 @@ class AgentNode {
   std::vector<double> previous_effective_;              ///< T^ of the last step, for dT^/dt
   std::vector<LinkReport> reports_;
   std::vector<NeighbourOutput> inputs_;
+  TrajectorySample desired_;  ///< Xd at the step begun last
 };
 
 /// Capacity of each link's sample history: enough for any agent's lead over another (bounded by
