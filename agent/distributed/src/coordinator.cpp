@@ -29,9 +29,9 @@ constexpr std::int64_t kRealtimeStartLeadNs = 500'000'000;
 class TelemetrySink final : public transport::Sink {
  public:
   TelemetrySink(const Scenario& s, RunRecorder& recorder)
-      : s_(s), recorder_(recorder), n_(s.agents.size()), capacity_(history_capacity(s)),
-        effective_now(s.links.size(), std::nan("")), slots_(capacity_ * n_), filled_(capacity_, 0), reports_(n_),
-        incoming_(n_) {
+      : s_(s), recorder_(recorder), n_(s.agents.size()), capacity_(history_capacity(s)), slots_(capacity_ * n_),
+        filled_(capacity_, 0), reports_(n_), incoming_(n_) {
+    effective_now.assign(s.links.size(), std::nan(""));
     for (std::size_t l = 0; l < s.links.size(); ++l) incoming_[s.links[l].to].push_back(static_cast<int>(l));
   }
 
