@@ -1,5 +1,7 @@
 add_library(tasksync_plant
   src/planar_arm.cpp
+  src/omni.cpp
+  src/simulated_arm.cpp
   src/arm_plant.cpp
   src/kdl_reference.cpp)
 add_library(tasksync::plant ALIAS tasksync_plant)

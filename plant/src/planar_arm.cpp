@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -102,6 +103,11 @@ VecQ ArmModel::forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) 
   VecQ acceleration = u - bias_torque(q, qdot);
   cholesky_solve_in_place(m, acceleration);
   return acceleration;
+}
+
+JointLimits ArmModel::joint_limits() const {
+  const double inf = std::numeric_limits<double>::infinity();
+  return {VecQ::Constant(dof(), -inf), VecQ::Constant(dof(), inf)};
 }
 
 PlanarArmModel::PlanarArmModel(std::vector<PlanarLink> links, double gravity)

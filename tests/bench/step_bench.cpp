@@ -28,7 +28,7 @@ const Scenario& scenario() {
 /// The scenario's first agent with `links` joints (agent 1 for 3, agent 2 for 2).
 const AgentSpec& agent_with(int links) {
   for (const AgentSpec& spec : scenario().agents) {
-    if (static_cast<int>(spec.links.size()) == links) return spec;
+    if (spec.plant.dof() == links) return spec;
   }
   throw std::invalid_argument("paper-sim-delay25.yaml: no agent with " + std::to_string(links) +
                               " links");
@@ -114,7 +114,7 @@ ArmState dynamics_state(const AgentSpec& spec) {
 /// Ground truth of the plant: M(q) and C(q, qdot) qdot + g(q) by the centre-of-mass Jacobians.
 void BM_PlanarDynamics(benchmark::State& bench) {
   const AgentSpec& spec = agent_with(static_cast<int>(bench.range(0)));
-  const PlanarArmModel model(spec.links, spec.gravity);
+  const PlanarArmModel model(spec.plant.links, spec.plant.gravity);
   const ArmState arm = dynamics_state(spec);
   for (auto _ : bench) {
     benchmark::DoNotOptimize(model.mass_matrix(arm.q));
@@ -123,11 +123,11 @@ void BM_PlanarDynamics(benchmark::State& bench) {
 }
 BENCHMARK(BM_PlanarDynamics)->ArgName("links")->Arg(2)->Arg(3);
 
-/// The same quantities from KDL through KdlReference, as the tests call it (its Eigen <-> KDL
-/// conversions allocate a JntArray per argument).
+/// The same quantities from KDL through KdlReference, as the tests and the Omni's ground truth
+/// call it (Eigen <-> KDL copies into preallocated arrays).
 void BM_KdlReferenceDynamics(benchmark::State& bench) {
   const AgentSpec& spec = agent_with(static_cast<int>(bench.range(0)));
-  KdlReference kdl(PlanarArmModel(spec.links, spec.gravity));
+  KdlReference kdl(PlanarArmModel(spec.plant.links, spec.plant.gravity));
   const ArmState arm = dynamics_state(spec);
   for (auto _ : bench) {
     benchmark::DoNotOptimize(kdl.mass_matrix(arm.q));
@@ -137,10 +137,22 @@ void BM_KdlReferenceDynamics(benchmark::State& bench) {
 }
 BENCHMARK(BM_KdlReferenceDynamics)->ArgName("links")->Arg(2)->Arg(3);
 
+/// The Omni's ground truth (KDL: mass matrix, one Newton-Euler pass) and its forward dynamics, as
+/// RK4 calls it four times a step.
+void BM_OmniForwardDynamics(benchmark::State& bench) {
+  const OmniModel omni;
+  VecQ q(3), qdot(3), u(3);
+  q << 0.1, 1.8, 0.15;
+  qdot << 0.3, -0.2, 0.1;
+  u << 0.0, 0.05, 0.03;
+  for (auto _ : bench) benchmark::DoNotOptimize(omni.forward_dynamics(q, qdot, u));
+}
+BENCHMARK(BM_OmniForwardDynamics);
+
 /// KDL's ChainDynParam alone, with preallocated arguments: the solver's own cost.
 void BM_KdlDynamics(benchmark::State& bench) {
   const AgentSpec& spec = agent_with(static_cast<int>(bench.range(0)));
-  const PlanarArmModel model(spec.links, spec.gravity);
+  const PlanarArmModel model(spec.plant.links, spec.plant.gravity);
   const KDL::Chain chain = make_kdl_chain(model);  // ChainDynParam keeps a reference to it
   KDL::ChainDynParam dynamics(chain, KDL::Vector(0.0, -model.gravity(), 0.0));
   const ArmState arm = dynamics_state(spec);

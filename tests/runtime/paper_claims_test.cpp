@@ -12,33 +12,20 @@ namespace {
 
 class PaperClaims : public ::testing::Test {
  protected:
-  struct Run {
-    nlohmann::json summary;
-    test::Csv csv;
-  };
+  using Run = test::SimRuns::Run;
 
   static void SetUpTestSuite() {
-    dir_ = new test::TempDir;
-    runs_ = new std::map<std::string, Run>;
-    const std::vector<std::pair<std::string, std::vector<std::string>>> runs{
-        {"paper-sim-nosync", {}}, {"paper-sim-sync", {}}, {"paper-sim-delay17", {}}, {"paper-sim-delay25", {}},
-        {"paper-sim-nosubtask", {}}, {"paper-sim-delay25-jitter", {}},
-        {"arrival-order", {"links.0.buffer={arrival_order: true}", "links.1.buffer={arrival_order: true}",
-                           "links.2.buffer={arrival_order: true}", "links.3.buffer={arrival_order: true}"}}};
-    for (const auto& [name, overrides] : runs) {
-      const std::string file = name == "arrival-order" ? "paper-sim-delay25-jitter" : name;
-      const Scenario s = load_scenario(test::scenario_path(file + ".yaml"), overrides);
-      const auto out = dir_->path() / name;
-      const SimulationResult result = run_simulation(s, out);
-      ASSERT_TRUE(result.ok) << name << ": " << result.error;
-      (*runs_)[name] = {result.summary, test::read_csv(out / "timeseries.csv")};
+    runs_ = new test::SimRuns;
+    for (const char* name : {"paper-sim-nosync", "paper-sim-sync", "paper-sim-delay17", "paper-sim-delay25",
+                             "paper-sim-nosubtask", "paper-sim-delay25-jitter"}) {
+      runs_->add(name, std::string(name) + ".yaml");
     }
+    runs_->add("arrival-order", "paper-sim-delay25-jitter.yaml",
+               {"links.0.buffer={arrival_order: true}", "links.1.buffer={arrival_order: true}",
+                "links.2.buffer={arrival_order: true}", "links.3.buffer={arrival_order: true}"});
   }
-  static void TearDownTestSuite() {
-    delete runs_;
-    delete dir_;
-  }
-  static const Run& run(const std::string& name) { return runs_->at(name); }
+  static void TearDownTestSuite() { delete runs_; }
+  static const Run& run(const std::string& name) { return (*runs_)[name]; }
   static double worst(const nlohmann::json& list, const char* key) {
     double out = 0.0;
     for (const auto& item : list) out = std::max(out, item[key].get<double>());
@@ -58,11 +45,8 @@ class PaperClaims : public ::testing::Test {
   }
 
  private:
-  static test::TempDir* dir_;
-  static std::map<std::string, Run>* runs_;
+  static inline test::SimRuns* runs_ = nullptr;
 };
-test::TempDir* PaperClaims::dir_ = nullptr;
-std::map<std::string, PaperClaims::Run>* PaperClaims::runs_ = nullptr;
 
 // Theorem 1 / Fig. 2: every agent tracks Xd.
 TEST_F(PaperClaims, TrackingErrorConverges) {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "tasksync/runtime/simulator.hpp"
+
 namespace tasksync::test {
 
 inline std::string scenario_path(const std::string& name) {
@@ -85,5 +87,29 @@ inline CommandResult run_tasksync(const std::string& args) {
   result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return result;
 }
+
+/// `sim` runs of shipped scenarios with their outputs read back, by name: a test suite runs them
+/// once in its SetUpTestSuite and its tests read them.
+class SimRuns {
+ public:
+  struct Run {
+    nlohmann::json summary;
+    Csv csv;
+  };
+  /// Runs `sim` on the shipped scenario `file` with `overrides`, under `name`; a failed run fails
+  /// the calling test.
+  void add(const std::string& name, const std::string& file, const std::vector<std::string>& overrides = {}) {
+    const Scenario s = load_scenario(scenario_path(file), overrides);
+    const auto out = dir_.path() / name;
+    const SimulationResult result = run_simulation(s, out);
+    if (!result.ok) ADD_FAILURE() << name << ": " << result.error;
+    runs_[name] = {result.summary, read_csv(out / "timeseries.csv")};
+  }
+  const Run& operator[](const std::string& name) const { return runs_.at(name); }
+
+ private:
+  TempDir dir_;
+  std::map<std::string, Run> runs_;
+};
 
 }  // namespace tasksync::test

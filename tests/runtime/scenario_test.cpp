@@ -59,7 +59,7 @@ TEST(Scenario, DelayScenarioCarriesThePapersDelays) {
   EXPECT_NEAR(s.links[5].delay().at(M_PI), 0.5, 1e-12);  // T43
   EXPECT_DOUBLE_EQ(s.links[0].d, 0.5);
   EXPECT_DOUBLE_EQ(s.agents[0].theta_hat0[0],
-                   0.8 * PlanarArmRegressor::true_parameters(PlanarArmModel(s.agents[0].links))[0]);
+                   0.8 * true_parameters(s.agents[0].plant)[0]);
 }
 
 TEST(Scenario, OverridesApplyBeforeValidation) {
@@ -134,6 +134,53 @@ TEST(Scenario, WarnsWhenDelayRateReachesOne) {
                                    {"links.0.delay={offset: 2.0, terms: [{amplitude: 0.6, omega: 2.0}]}"});
   ASSERT_EQ(s.warnings.size(), 2u);  // both directions of the pair
   EXPECT_NE(s.warnings[0].find("eq. 22"), std::string::npos);
+}
+
+TEST(Scenario, OmniExperimentLoadsWithItsDeviceEffects) {
+  for (const char* name : {"omni-experiment-delay17", "omni-experiment-delay25", "omni-experiment-delay25-undirected"}) {
+    SCOPED_TRACE(name);
+    const Scenario s = load_scenario(scenario_path(std::string(name) + ".yaml"));
+    ASSERT_EQ(s.agents.size(), 3u);
+    EXPECT_EQ(s.trajectory.dim(), 3);
+    for (const AgentSpec& a : s.agents) {
+      EXPECT_EQ(a.plant.type, PlantSpec::Type::kPhantomOmni);
+      EXPECT_EQ(a.theta_hat0.size(), 8);
+      EXPECT_EQ(a.gains.gamma_inv.size(), 8);
+      EXPECT_EQ(a.plant.device.torque_limit, VecQ::Constant(3, 0.44));  // the YAML anchor reaches all three
+      EXPECT_EQ(a.plant.device.velocity_cutoff_hz, 50.0);
+    }
+  }
+  EXPECT_EQ(load_scenario(scenario_path("omni-experiment-delay25.yaml")).links.size(), 3u);  // directed cycle
+  EXPECT_EQ(load_scenario(scenario_path("omni-experiment-delay25-undirected.yaml")).links.size(), 6u);
+}
+
+TEST(Scenario, RejectsAMixOfTaskSpaces) {
+  // A planar arm (2-D task) among Omnis (3-D): named, with both dimensions.
+  expect_config_error(scenario_path("omni-experiment-delay25.yaml"),
+                      {"agents.2.plant={type: planar_arm, links: [{length: 1, mass: 1, inertia: 0.1}, "
+                       "{length: 1, mass: 1, inertia: 0.1}]}",
+                       "agents.2.q0=[0.5, 0.5]"},
+                      {"agents[2]", "one task space", "agent 1 (phantom_omni) moves in 3-D",
+                       "agent 3 (planar_arm) in 2-D"});
+  // Omnis with a planar path.
+  expect_config_error(scenario_path("omni-experiment-delay25.yaml"),
+                      {"trajectory={offset: [0, 0.15], amplitude: [0.06, 0.04], omega: [1, 1]}"},
+                      {"trajectory.offset", "expected 3 axes", "phantom_omni moves in 3-D", "got 2"});
+}
+
+TEST(Scenario, RejectsOmniStatesAndPathsOutsideTheWorkspace) {
+  expect_config_error(scenario_path("omni-experiment-delay25.yaml"), {"agents.0.q0=[0.1, 2.6, 0.1]"},
+                      {"agents[0].q0", "joint ranges"});
+  expect_config_error(scenario_path("omni-experiment-delay25.yaml"), {"trajectory.offset=[0, 0.25, 0.08]"},
+                      {"trajectory", "workspace", "agent 1", "out of reach"});
+  expect_config_error(scenario_path("omni-experiment-delay25.yaml"), {"agents.0.plant.links=[]"},
+                      {"agents[0].plant.links", "phantom_omni"});
+  expect_config_error(scenario_path("omni-experiment-delay25.yaml"), {"agents.0.plant.device.torque_limit=0"},
+                      {"agents[0].plant.device.torque_limit", "> 0"});
+  expect_config_error(scenario_path("omni-experiment-delay25.yaml"), {"agents.1.plant.type=omni"},
+                      {"agents[1].plant.type", "planar_arm or phantom_omni"});
+  expect_config_error(scenario_path("omni-experiment-delay25.yaml"), {"controller.gamma_inv=[1, 2, 3, 4, 5, 6, 7]"},
+                      {"controller.gamma_inv", "expected 8 numbers"});
 }
 
 }  // namespace

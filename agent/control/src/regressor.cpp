@@ -1,5 +1,6 @@
 #include "tasksync/control/regressor.hpp"
 
+#include <Eigen/Core>
 #include <cmath>
 #include <stdexcept>
 
@@ -75,6 +76,75 @@ VecP PlanarArmRegressor::true_parameters(const PlanarArmModel& model) {
     for (int j = i + 1; j < n; ++j) theta[k++] = links[i].length * g_lumped[j];
   }
   for (int i = 0; i < n; ++i) theta[k + i] = g_lumped[i];
+  return theta;
+}
+
+}  // namespace tasksync
+
+namespace tasksync {
+
+ParameterKind PhantomOmniRegressor::parameter_kind(int index) const {
+  return index < 6 ? ParameterKind::kInertial : ParameterKind::kGravity;
+}
+
+std::string PhantomOmniRegressor::parameter_name(int index) const {
+  return "Theta" + std::to_string(index + 1);
+}
+
+void PhantomOmniRegressor::compute(const VecQ& q, const VecQ& qdot, const VecQ& v, const VecQ& a,
+                                   MatQP& y) const {
+  using Mat3 = Eigen::Matrix3d;
+  using Vec3 = Eigen::Vector3d;
+  const double q2 = q[1], q3 = q[2], sigma = q2 + q3;
+  const double s3 = std::sin(q3), c3 = std::cos(q3);
+  const double c22_3 = std::cos(2.0 * q2 + q3), s_sigma2 = std::sin(2.0 * sigma);
+  const Vec3 qd = qdot.head<3>(), vv = v.head<3>(), aa = a.head<3>();
+  // Column k is M_k a + C_k v + g_k, where M_k = dM/dTheta_k and C_k comes from its Christoffel
+  // symbols: (C v)_i = 1/2 sum_j [qdot_j (dM/dq_j v)_i + v_j (dM/dq_j qdot)_i] - 1/2 qdot^T dM/dq_i v.
+  // M depends on q2 and q3 only, so dM/dq1 = 0.
+  auto column = [&](const Mat3& m, const Mat3& dm2, const Mat3& dm3) {
+    Vec3 out = m * aa + 0.5 * (qd[1] * dm2 + qd[2] * dm3) * vv + 0.5 * (vv[1] * dm2 + vv[2] * dm3) * qd;
+    out[1] -= 0.5 * qd.dot(dm2 * vv);
+    out[2] -= 0.5 * qd.dot(dm3 * vv);
+    return out;
+  };
+  const Mat3 zero = Mat3::Zero();
+  y.setZero(3, 8);
+  Mat3 m = zero, d2 = zero, d3 = zero;
+  // Theta1: cos 2q2 in M11.
+  m(0, 0) = std::cos(2.0 * q2);
+  d2(0, 0) = -2.0 * std::sin(2.0 * q2);
+  y.col(0) = column(m, d2, zero);
+  // Theta2: cos 2sigma in M11.
+  m(0, 0) = std::cos(2.0 * sigma);
+  d2(0, 0) = d3(0, 0) = -2.0 * s_sigma2;
+  y.col(1) = column(m, d2, d3);
+  // Theta3: sin(2q2 + q3) + sin q3 in M11, 2 sin q3 in M22, sin q3 in M23 and M32.
+  m << std::sin(2.0 * q2 + q3) + s3, 0, 0, 0, 2.0 * s3, s3, 0, s3, 0;
+  d2 << 2.0 * c22_3, 0, 0, 0, 0, 0, 0, 0, 0;
+  d3 << c22_3 + c3, 0, 0, 0, 2.0 * c3, c3, 0, c3, 0;
+  y.col(2) = column(m, d2, d3);
+  // Theta4..6 enter M as constants: no velocity terms.
+  y(0, 3) = aa[0];
+  y(1, 4) = aa[1];
+  y(1, 5) = aa[2];
+  y(2, 5) = aa[1] + aa[2];
+  y(1, 6) = y(2, 6) = std::sin(sigma);  // Theta7 = g m3 l2 / 2
+  y(1, 7) = std::cos(q2);               // Theta8 = g l1 (m2 / 2 + m3)
+}
+
+VecP PhantomOmniRegressor::true_parameters(const OmniParameters& p) {
+  const double l1sq = p.l1 * p.l1, l2sq = p.l2 * p.l2;
+  VecP theta(8);
+  theta << p.m2 * l1sq / 8 + p.m3 * l1sq / 2 + (p.upper_transverse - p.upper_axial) / 2,
+      -p.m3 * l2sq / 8 + (p.lower_axial - p.lower_transverse) / 2,  //
+      p.m3 * p.l1 * p.l2 / 2,
+      p.turret_inertia + p.m2 * l1sq / 8 + p.m3 * l1sq / 2 + p.m3 * l2sq / 8 +
+          (p.upper_axial + p.upper_transverse) / 2 + (p.lower_axial + p.lower_transverse) / 2,
+      p.m2 * l1sq / 4 + p.m3 * l1sq + p.m3 * l2sq / 4 + p.upper_pitch + p.lower_pitch,
+      p.m3 * l2sq / 4 + p.lower_pitch,  //
+      p.gravity * p.m3 * p.l2 / 2,      //
+      p.gravity * p.l1 * (p.m2 / 2 + p.m3);
   return theta;
 }
 

@@ -4,15 +4,14 @@ namespace tasksync {
 
 AgentCore::AgentCore(const AgentSpec& spec, int substeps)
     : id_(spec.id),
-      model_(std::make_unique<PlanarArmModel>(spec.links, spec.gravity)),
-      regressor_(std::make_unique<PlanarArmRegressor>(model_->dof(), model_->gravity())),
-      plant_(*model_, substeps),
+      model_(make_model(spec.plant)),
+      regressor_(make_regressor(spec.plant)),
+      device_(make_device(spec.plant, *model_, ArmState{spec.q0, spec.qdot0}, substeps)),
       controller_(*model_, *regressor_, spec.gains),
-      arm_{spec.q0, spec.qdot0},
       state_(controller_.make_state(spec.theta_hat0)) {}
 
 StepStatus AgentCore::compute_output(const TrajectorySample& desired) {
-  return controller_.compute_output(arm_, desired, state_);
+  return controller_.compute_output(device_->sensed(), desired, state_);
 }
 
 void AgentCore::compute_torque(SyncLaw law, double ks, std::span<const NeighbourOutput> neighbours) {
@@ -21,7 +20,8 @@ void AgentCore::compute_torque(SyncLaw law, double ks, std::span<const Neighbour
 
 void AgentCore::advance(double dt) {
   controller_.update_parameters(dt, state_);
-  plant_.advance(arm_, state_.u, dt);
+  device_->command(state_.u);
+  device_->tick(dt);
 }
 
 }  // namespace tasksync

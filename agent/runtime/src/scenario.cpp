@@ -70,36 +70,85 @@ Subtask parse_subtask(const ConfigNode& node, int n) {
   return subtask;
 }
 
-AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& shared_controller,
-                      int task_dim) {
+/// A per-joint value: one number for every joint, or a list of exactly n; each >= 0.
+VecQ per_joint(const ConfigNode& node, int n) {
+  VecQ out(n);
+  if (node.is_sequence()) {
+    const std::vector<double> values = node.numbers(n, "one per joint");
+    for (int i = 0; i < n; ++i) out[i] = values[i];
+  } else {
+    out.setConstant(node.number());
+  }
+  if (!(out.array() >= 0.0).all()) node.fail("expected values >= 0");
+  return out;
+}
+
+DeviceEffects parse_device(const ConfigNode& node, int n) {
+  node.expect_keys({"torque_limit", "viscous_friction", "coulomb_friction", "coulomb_velocity",
+                    "encoder_resolution", "velocity_cutoff_hz"});
+  DeviceEffects device;
+  if (auto limit = node.find("torque_limit")) {
+    device.torque_limit = per_joint(*limit, n);
+    if (!(device.torque_limit.array() > 0.0).all()) limit->fail("expected torque limits > 0");
+  }
+  if (auto b = node.find("viscous_friction")) device.friction.viscous = per_joint(*b, n);
+  if (auto f = node.find("coulomb_friction")) device.friction.coulomb = per_joint(*f, n);
+  if (auto w = node.find("coulomb_velocity")) device.friction.coulomb_velocity = w->positive_number();
+  if (auto res = node.find("encoder_resolution")) {
+    device.encoder_resolution = res->number();
+    if (device.encoder_resolution < 0.0) res->fail("expected a resolution >= 0 [rad]");
+  }
+  if (auto fc = node.find("velocity_cutoff_hz")) {
+    device.velocity_cutoff_hz = fc->number();
+    if (device.velocity_cutoff_hz < 0.0) fc->fail("expected a cut-off >= 0 [Hz]");
+  }
+  return device;
+}
+
+PlantSpec parse_plant(const ConfigNode& plant) {
+  plant.expect_keys({"type", "gravity", "links", "device"});
+  PlantSpec spec;
+  const std::string type = plant["type"].text();
+  if (type == "planar_arm") {
+    if (auto g = plant.find("gravity")) spec.gravity = g->number();
+    for (const ConfigNode& link : plant["links"].items()) {
+      link.expect_keys({"length", "mass", "inertia"});
+      spec.links.push_back({link["length"].positive_number(), link["mass"].positive_number(),
+                            link["inertia"].positive_number()});
+    }
+    if (spec.links.empty() || spec.links.size() > static_cast<size_t>(kMaxDof)) {
+      plant["links"].fail("expected 1 to " + std::to_string(kMaxDof) + " links");
+    }
+  } else if (type == "phantom_omni") {
+    spec.type = PlantSpec::Type::kPhantomOmni;
+    if (plant.has("links")) {
+      plant["links"].fail("no links for a phantom_omni: its geometry is fixed in OmniParameters");
+    }
+    if (auto g = plant.find("gravity")) spec.omni.gravity = g->number();
+  } else {
+    plant["type"].fail("expected planar_arm or phantom_omni, got '" + type + "'");
+  }
+  if (auto device = plant.find("device")) spec.device = parse_device(*device, spec.dof());
+  return spec;
+}
+
+AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& shared_controller) {
   node.expect_keys({"id", "plant", "q0", "qdot0", "subtask", "controller"});
   AgentSpec agent;
   agent.id = node["id"].integer();
   if (agent.id < 1) node["id"].fail("expected a positive integer");
 
-  const ConfigNode plant = node["plant"];
-  plant.expect_keys({"type", "gravity", "links"});
-  if (plant["type"].text() != "planar_arm") plant["type"].fail("expected planar_arm");
-  if (auto g = plant.find("gravity")) agent.gravity = g->number();
-  for (const ConfigNode& link : plant["links"].items()) {
-    link.expect_keys({"length", "mass", "inertia"});
-    agent.links.push_back({link["length"].positive_number(), link["mass"].positive_number(),
-                           link["inertia"].positive_number()});
-  }
-  if (agent.links.empty() || agent.links.size() > static_cast<size_t>(kMaxDof)) {
-    plant["links"].fail("expected 1 to " + std::to_string(kMaxDof) + " links");
-  }
-  const PlanarArmModel model(agent.links, agent.gravity);
-  const PlanarArmRegressor regressor(model.dof(), model.gravity());
-  const int n = model.dof(), p = regressor.parameter_count();
-  if (model.task_dim() != task_dim) {
-    node.fail("task space has dimension " + std::to_string(model.task_dim()) +
-              " but the trajectory has " + std::to_string(task_dim));
-  }
-  if (n < task_dim) plant["links"].fail("expected at least as many joints as task dimensions");
+  agent.plant = parse_plant(node["plant"]);
+  const std::unique_ptr<ArmModel> model = make_model(agent.plant);
+  const std::unique_ptr<Regressor> regressor = make_regressor(agent.plant);
+  const int n = model->dof(), p = regressor->parameter_count(), task_dim = model->task_dim();
+  if (n < task_dim) node["plant"]["links"].fail("expected at least as many joints as task dimensions");
 
   agent.q0 = joint_vector(node["q0"], n);
   agent.qdot0 = node.has("qdot0") ? joint_vector(node["qdot0"], n) : VecQ::Zero(n);
+  if (!model->joint_limits().contains(agent.q0)) {
+    node["q0"].fail("expected joint angles inside the " + agent.plant.type_name() + "'s joint ranges");
+  }
 
   const std::optional<ConfigNode> own = node.find("controller");
   if (own) own->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
@@ -120,13 +169,13 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
     agent.gains.gamma_inv.resize(p);
     for (int k = 0; k < p; ++k) {
       agent.gains.gamma_inv[k] =
-          regressor.parameter_kind(k) == ParameterKind::kInertial ? inertial : gravity;
+          regressor->parameter_kind(k) == ParameterKind::kInertial ? inertial : gravity;
     }
   } else {
     agent.gains.gamma_inv = diagonal_gain<VecP>(gamma, p, "one per entry of Theta");
   }
 
-  const VecP theta_true = PlanarArmRegressor::true_parameters(model);
+  const VecP theta_true = true_parameters(agent.plant);
   // Theta_hat(0) comes whole from the agent's own controller if it sets either form.
   const bool own_theta = own && (own->has("theta_hat0") || own->has("theta_hat0_scale"));
   const std::optional<ConfigNode> theta_source = own_theta ? own : shared_controller;
@@ -147,11 +196,55 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
   if (agent.gains.subtask.kind != Subtask::Kind::kNone && n == task_dim) {
     node["subtask"].fail("a sub-task needs a redundant arm (more joints than task dimensions)");
   }
-  const MatXQ j = model.jacobian(agent.q0);
+  const MatXQ j = model->jacobian(agent.q0);
   if (!((j * j.transpose()).determinant() > kMinDetJJt)) {
     node["q0"].fail("the arm is singular at q0 (det(J J^T) ~ 0): the task-space law is undefined there");
   }
   return agent;
+}
+
+/// Synchronization compares every X_i with its neighbours' (eq. 17, 25), so all agents need one
+/// task space. Checked on the plants alone, before gains sized by it are read.
+void check_one_task_space(const ConfigNode& agents) {
+  std::optional<std::pair<int, PlantSpec>> first;
+  int first_dim = 0;
+  for (const ConfigNode& a : agents.items()) {
+    const PlantSpec plant = parse_plant(a["plant"]);
+    const int m = make_model(plant)->task_dim();
+    if (!first) {
+      first.emplace(a["id"].integer(), plant);
+      first_dim = m;
+    } else if (m != first_dim) {
+      a.fail("one task space for every agent: agent " + std::to_string(first->first) + " (" +
+             first->second.type_name() + ") moves in " + std::to_string(first_dim) + "-D, agent " +
+             std::to_string(a["id"].integer()) + " (" + plant.type_name() + ") in " + std::to_string(m) +
+             "-D; synchronization compares their positions, so mix only plants whose task spaces agree");
+    }
+  }
+}
+
+/// The trajectory lives in the agents' task space, and every desired point must be reachable.
+void check_trajectory(const Scenario& s, const ConfigNode& root) {
+  const AgentSpec& first = s.agents.front();
+  const int m0 = make_model(first.plant)->task_dim();
+  const ConfigNode traj = root["trajectory"];
+  if (s.trajectory.dim() != m0) {
+    traj["offset"].fail("expected " + std::to_string(m0) + " axes, the agents' task space (" + first.plant.type_name() +
+                        " moves in " + std::to_string(m0) + "-D), got " + std::to_string(s.trajectory.dim()));
+  }
+  // Workspace: sample Xd every 10 ms over the run.
+  for (size_t i = 0; i < s.agents.size(); ++i) {
+    for (double t = 0.0; t <= s.duration + 1e-12; t += 0.01) {
+      const VecX xd = s.trajectory.at(t).x;
+      if (!reachable(s.agents[i].plant, xd)) {
+        std::ostringstream where;
+        where << "expected a path inside agent " << s.agents[i].id << "'s workspace; Xd(" << t << " s) = ("
+              << xd.transpose() << ") m is out of reach of the " << s.agents[i].plant.type_name()
+              << " or beyond its joint ranges";
+        traj.fail(where.str());
+      }
+    }
+  }
 }
 
 /// A trace file of "t, delay" lines [s] (a header line and '#' comments are skipped).
@@ -324,7 +417,7 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   for (const std::string& assignment : overrides) apply_override(root_yaml, assignment);
   const ConfigNode root(root_yaml, file, "");
   root.expect_keys({"name", "description", "duration", "dt", "integrator", "trajectory",
-                    "controller", "sync", "agents", "links", "output", "seed"});
+                    "controller", "sync", "agents", "links", "output", "seed", "wire", "security"});
 
   Scenario s;
   s.file = file;
@@ -336,6 +429,20 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
     const int value = seed->integer();
     if (value < 0) seed->fail("expected an integer >= 0");
     s.seed = static_cast<std::uint64_t>(value);
+  }
+  if (auto wire = root.find("wire")) {
+    wire->expect_keys({"max_abs_value"});
+    const ConfigNode bound = (*wire)["max_abs_value"];
+    s.wire_max_abs_value = bound.positive_number();
+    if (!std::isfinite(s.wire_max_abs_value)) bound.fail("expected a finite number");
+  }
+  if (auto security = root.find("security")) {
+    security->expect_keys({"dir"});
+    const ConfigNode dir = (*security)["dir"];
+    s.security_dir = (std::filesystem::path(file).parent_path() / dir.text()).string();
+    if (!std::filesystem::is_directory(s.security_dir)) {
+      dir.fail("expected a directory of DDS Security material (deploy/security/generate.sh), got " + s.security_dir);
+    }
   }
   if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
     root["duration"].fail("expected a whole number of control steps dt");
@@ -381,14 +488,16 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   if (shared_controller) {
     shared_controller->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
   }
+  check_one_task_space(root["agents"]);
   std::map<int, int> index_of_id;
   for (const ConfigNode& a : root["agents"].items()) {
-    s.agents.push_back(parse_agent(a, shared_controller, m));
+    s.agents.push_back(parse_agent(a, shared_controller));
     if (!index_of_id.emplace(s.agents.back().id, static_cast<int>(s.agents.size()) - 1).second) {
       a["id"].fail("agent id " + std::to_string(s.agents.back().id) + " is used twice");
     }
   }
   if (s.agents.empty()) root["agents"].fail("expected at least one agent");
+  check_trajectory(s, root);
 
   if (auto links = root.find("links")) {
     std::set<std::pair<int, int>> seen;

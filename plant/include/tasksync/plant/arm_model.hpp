@@ -6,6 +6,14 @@
 
 namespace tasksync {
 
+/// Joint ranges [rad], size n each; unbounded joints have infinite bounds.
+struct JointLimits {
+  VecQ lower, upper;
+  bool contains(const VecQ& q) const {
+    return (q.array() >= lower.array()).all() && (q.array() <= upper.array()).all();
+  }
+};
+
 /// A rigid serial manipulator with revolute joints, M(q) q'' + C(q, q') q' + g(q) = u (paper eq. 1),
 /// with end-effector position X = h(q) in an m-dimensional task space (eq. 4).
 class ArmModel {
@@ -16,6 +24,9 @@ class ArmModel {
   virtual int dof() const = 0;
   /// Task-space dimension m.
   virtual int task_dim() const = 0;
+
+  /// Mechanical joint ranges; the default is unbounded.
+  virtual JointLimits joint_limits() const;
 
   /// X = h(q) [m], size m; @param q joint angles [rad], size n.
   virtual VecX forward_kinematics(const VecQ& q) const = 0;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "tasksync/plant/omni.hpp"
 #include "tasksync/plant/planar_arm.hpp"
 
 namespace tasksync {
@@ -52,6 +53,25 @@ class PlanarArmRegressor final : public Regressor {
  private:
   int n_;
   double gravity_;
+};
+
+/// The Omni of OmniModel in the paper's eight lumped parameters (appendix, eq. 28-29), derived
+/// anew by Lagrange from the kinematics (docs/omni.md): with sigma = q2 + q3,
+///   M11 = T4 + T1 cos 2q2 + T2 cos 2sigma + T3 (sin(2q2 + q3) + sin q3),
+///   M22 = T5 + 2 T3 sin q3,  M23 = T6 + T3 sin q3,  M33 = T6,  M12 = M13 = 0,
+///   g = (0, T8 cos q2 + T7 sin sigma, T7 sin sigma),
+/// and C from M's Christoffel symbols. Theta_1..6 are inertial [kg m^2], Theta_7..8 gravity [N m].
+class PhantomOmniRegressor final : public Regressor {
+ public:
+  int dof() const override { return 3; }
+  int parameter_count() const override { return 8; }
+  ParameterKind parameter_kind(int index) const override;
+  std::string parameter_name(int index) const override;
+  void compute(const VecQ& q, const VecQ& qdot, const VecQ& v, const VecQ& a,
+               MatQP& y) const override;
+
+  /// The true Theta of an Omni (eq. 29 in OmniParameters' terms).
+  static VecP true_parameters(const OmniParameters& omni);
 };
 
 }  // namespace tasksync

@@ -21,23 +21,25 @@ class AgentCore {
   const ArmModel& model() const { return *model_; }
   const Regressor& regressor() const { return *regressor_; }
   const TaskSpaceController& controller() const { return controller_; }
-  const ArmState& arm() const { return arm_; }
+  const ArmDevice& device() const { return *device_; }
+  /// The arm's state as its device senses it (what the controller uses).
+  const ArmState& arm() const { return device_->sensed(); }
   const ControllerState& state() const { return state_; }
 
   /// Phase 1 at t_k: the output r_i (state().r) from the arm state and Xd(t_k).
   StepStatus compute_output(const TrajectorySample& desired);
   /// Phase 2 at t_k: tau_i from the neighbours' r_j, then u (eq. 8). The neighbour span is read.
   void compute_torque(SyncLaw law, double ks, std::span<const NeighbourOutput> neighbours);
-  /// Advances over [t_k, t_k + dt]: Theta_hat by eq. 9 (explicit Euler), the arm by RK4 under u.
+  /// Advances over [t_k, t_k + dt]: Theta_hat by eq. 9 (explicit Euler), the device by one servo
+  /// period under u.
   void advance(double dt);
 
  private:
   int id_;
-  std::unique_ptr<PlanarArmModel> model_;
-  std::unique_ptr<PlanarArmRegressor> regressor_;
-  ArmPlant plant_;
+  std::unique_ptr<ArmModel> model_;
+  std::unique_ptr<Regressor> regressor_;
+  std::unique_ptr<ArmDevice> device_;
   TaskSpaceController controller_;
-  ArmState arm_;
   ControllerState state_;
 };
 

@@ -13,14 +13,13 @@
 
 #include "tasksync/netem/jitter_buffer.hpp"
 #include "tasksync/netem/link_model.hpp"
-#include "tasksync/plant/planar_arm.hpp"
+#include "tasksync/runtime/plant_spec.hpp"
 
 namespace tasksync {
 
 struct AgentSpec {
   int id = 0;                      ///< user-facing id (the paper's agent number)
-  std::vector<PlanarLink> links;   ///< planar arm description
-  double gravity = 9.8;            ///< [m/s^2]
+  PlantSpec plant;
   VecQ q0, qdot0;                  ///< initial joints [rad], rates [rad/s]
   ControllerGains gains;
   VecP theta_hat0;                 ///< Theta_hat(0)
@@ -52,6 +51,11 @@ struct Scenario {
   double ks = 0.0;
   double sample_period = 0.01;  ///< timeseries.csv row spacing [s]
   std::uint64_t seed = 1;       ///< seeds every link model (each link draws its own stream)
+  /// Received r_j and X_j components beyond +-this are dropped as invalid (docs/reliability.md).
+  double wire_max_abs_value = 1e3;
+  /// DDS Security material (deploy/security/generate.sh, docs/security.md) for `run`, `agent`
+  /// and `coordinator`; empty: plain DDS. Relative paths in the file are from its directory.
+  std::string security_dir;
   std::vector<std::string> warnings;  ///< accepted but questionable choices (printed by `check`)
 
   /// Control steps after t = 0: t_k = k dt for k = 0..steps().

@@ -1,0 +1,43 @@
+#pragma once
+// Which plant an agent drives, as the scenario's `plant` block describes it, and the one place
+// that turns that description into a model, its regressor and a device. A hardware backend is
+// added here as one more PlantSpec::Type (docs/omni.md, "Hardware").
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tasksync/control/regressor.hpp"
+#include "tasksync/plant/arm_device.hpp"
+#include "tasksync/plant/omni.hpp"
+#include "tasksync/plant/planar_arm.hpp"
+
+namespace tasksync {
+
+struct PlantSpec {
+  enum class Type { kPlanarArm, kPhantomOmni };
+  Type type = Type::kPlanarArm;
+  std::vector<PlanarLink> links;  ///< planar_arm: the links
+  double gravity = 9.8;           ///< planar_arm: [m/s^2]
+  OmniParameters omni;            ///< phantom_omni: the device's physical description
+  DeviceEffects device;           ///< any simulated plant: saturation, friction, sensors
+
+  /// The scenario's name of the type: "planar_arm" or "phantom_omni".
+  std::string type_name() const;
+  int dof() const;
+};
+
+/// The plant's kinematic and ground-truth model.
+std::unique_ptr<ArmModel> make_model(const PlantSpec& spec);
+/// The regressor that parametrizes this plant's dynamics (paper eq. 3).
+std::unique_ptr<Regressor> make_regressor(const PlantSpec& spec);
+/// The plant's true Theta in its regressor's layout.
+VecP true_parameters(const PlantSpec& spec);
+/// Whether the plant can put its end effector at x [m] within its joint ranges. Planar arms are not
+/// checked (their joints are unbounded); an Omni by inverse kinematics.
+bool reachable(const PlantSpec& spec, const VecX& x);
+/// The device the agent's servo loop drives, starting at `initial`; `model` must outlive it.
+std::unique_ptr<ArmDevice> make_device(const PlantSpec& spec, const ArmModel& model,
+                                       const ArmState& initial, int substeps);
+
+}  // namespace tasksync

@@ -1,0 +1,37 @@
+#include "tasksync/runtime/plant_spec.hpp"
+
+namespace tasksync {
+
+std::string PlantSpec::type_name() const {
+  return type == Type::kPhantomOmni ? "phantom_omni" : "planar_arm";
+}
+
+int PlantSpec::dof() const { return type == Type::kPhantomOmni ? 3 : static_cast<int>(links.size()); }
+
+std::unique_ptr<ArmModel> make_model(const PlantSpec& spec) {
+  if (spec.type == PlantSpec::Type::kPhantomOmni) return std::make_unique<OmniModel>(spec.omni);
+  return std::make_unique<PlanarArmModel>(spec.links, spec.gravity);
+}
+
+std::unique_ptr<Regressor> make_regressor(const PlantSpec& spec) {
+  if (spec.type == PlantSpec::Type::kPhantomOmni) return std::make_unique<PhantomOmniRegressor>();
+  return std::make_unique<PlanarArmRegressor>(spec.dof(), spec.gravity);
+}
+
+VecP true_parameters(const PlantSpec& spec) {
+  if (spec.type == PlantSpec::Type::kPhantomOmni) return PhantomOmniRegressor::true_parameters(spec.omni);
+  return PlanarArmRegressor::true_parameters(PlanarArmModel(spec.links, spec.gravity));
+}
+
+bool reachable(const PlantSpec& spec, const VecX& x) {
+  if (spec.type == PlantSpec::Type::kPhantomOmni) return OmniModel(spec.omni).inverse_kinematics(x).has_value();
+  return true;
+}
+
+std::unique_ptr<ArmDevice> make_device(const PlantSpec& spec, const ArmModel& model,
+                                       const ArmState& initial, int substeps) {
+  // Both types are simulated; a hardware type would return its backend here.
+  return std::make_unique<SimulatedArm>(model, initial, substeps, spec.device);
+}
+
+}  // namespace tasksync
