@@ -14,6 +14,7 @@
 #include "tasksync/distributed/agent_process.hpp"
 #include "tasksync/distributed/coordinator.hpp"
 #include "tasksync/distributed/launcher.hpp"
+#include "tasksync/distributed/security.hpp"
 #include "tasksync/runtime/config_node.hpp"
 #include "tasksync/runtime/scenario.hpp"
 #include "tasksync/runtime/simulator.hpp"
@@ -51,13 +52,14 @@ void print_summary(const nlohmann::json& summary, const std::filesystem::path& o
                 fixed(p["sync_error_rms_after_5s"]).c_str(), fixed(p["sync_error_max_after_10s"]).c_str());
   }
   std::printf("  sync settle time (all pairs < 1e-2 m): %s s\n", fixed(summary["sync_settle_time"]).c_str());
-  std::printf("  %-6s %12s %14s %14s %10s %8s %8s\n", "link", "T_mean [s]", "T^ p50 [s]", "delay p99 [s]",
-              "max dT^/dt", "lost", "late");
+  std::printf("  %-6s %12s %14s %14s %10s %8s %8s %8s\n", "link", "T_mean [s]", "T^ p50 [s]", "delay p99 [s]",
+              "max dT^/dt", "lost", "late", "invalid");
   for (const auto& l : summary["links"]) {
     const std::string link = std::to_string(l["from"].get<int>()) + "->" + std::to_string(l["to"].get<int>());
-    std::printf("  %-6s %12s %14s %14s %10s %8ld %8ld\n", link.c_str(), fixed(l["delay_configured_mean"]).c_str(),
+    std::printf("  %-6s %12s %14s %14s %10s %8ld %8ld %8ld\n", link.c_str(), fixed(l["delay_configured_mean"]).c_str(),
                 fixed(l["effective_delay_p50"]).c_str(), fixed(l["delay_measured_p99"]).c_str(),
-                fixed(l["effective_delay_rate_max"], 3).c_str(), l["lost"].get<long>(), l["late_dropped"].get<long>());
+                fixed(l["effective_delay_rate_max"], 3).c_str(), l["lost"].get<long>(), l["late_dropped"].get<long>(),
+                l["invalid"].get<long>());
   }
   if (summary.contains("loop")) {
     for (const auto& [id, loop] : summary["loop"].items()) {
@@ -75,6 +77,9 @@ int check(const std::string& file, const std::vector<std::string>& overrides) {
   std::printf("%s: ok: scenario '%s', %zu agents, %zu directed links, law %s, %ld steps of %g s\n",
               file.c_str(), s.name.c_str(), s.agents.size(), s.links.size(),
               tasksync::to_string(s.law).c_str(), s.steps(), s.dt);
+  std::printf("  agent ids:");  // deploy/netns/lan.sh places the agents by these
+  for (const tasksync::AgentSpec& a : s.agents) std::printf(" %d", a.id);
+  std::printf("\n");
   for (const tasksync::LinkSpec& l : s.links) {
     std::printf("  link %d->%d: delay in [%.3f, %.3f] s, mean %.3f s, max dT/dt %.3f, d %.3f", s.agents[l.from].id,
                 s.agents[l.to].id, l.delay().lower_bound(), l.delay().upper_bound(), l.delay().mean(),
@@ -88,6 +93,10 @@ int check(const std::string& file, const std::vector<std::string>& overrides) {
                   std::isfinite(l.buffer->max_age) ? ", age cap" : "");
     }
     std::printf("\n");
+  }
+  if (!s.security_dir.empty()) {
+    tasksync::check_security_material(s);
+    std::printf("  DDS Security: on, material %s (coordinator and every agent checked)\n", s.security_dir.c_str());
   }
   for (const std::string& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
   return 0;
@@ -200,7 +209,8 @@ int main(int argc, char** argv) {
     cmd->add_option("--run-id", process.run_id, "topic prefix shared by one run's processes");
     cmd->add_option("--domain", process.domain, "DDS domain id (default 0)");
     cmd->add_option("--dds-config", process.dds_config,
-                    "Cyclone DDS XML config (default: CYCLONEDDS_URI, else loopback only)");
+                    "Cyclone DDS XML config file, or a deploy/cyclonedds name: loopback, lan-multicast, "
+                    "lan-unicast, ... (default: TASKSYNC_DDS_CONFIG, else CYCLONEDDS_URI, else loopback)");
     cmd->add_option("--timeout", timeout_s, "seconds to wait for peers before failing (default 60)")
         ->check(CLI::PositiveNumber);
   };
@@ -243,6 +253,9 @@ int main(int argc, char** argv) {
     if (*agent) return tasksync::run_agent(process, agent_id);
     return tasksync::run_coordinator(process, out);
   } catch (const tasksync::ConfigError& e) {
+    std::fprintf(stderr, "tasksync: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const tasksync::transport::SecurityError& e) {  // the material refuses: bad input too
     std::fprintf(stderr, "tasksync: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {

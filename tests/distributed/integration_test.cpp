@@ -89,8 +89,28 @@ void expect_run_equals_sim(const std::string& scenario, const std::string& id) {
     a.erase(key);
     b.erase(key);
   }
+  // Drops outside any link (run control, outputs from non-neighbours) exist only over DDS; a clean
+  // run has none. The links' own invalid counts are compared with sim's below.
+  for (const auto& [what, per_process] : a["rejected"].items()) {
+    for (const auto& [process, reasons] : per_process.items()) {
+      for (const auto& [reason, count] : reasons.items()) EXPECT_EQ(count, 0) << what << " " << process << " " << reason;
+    }
+  }
+  a.erase("rejected");
+  // Clock offsets exist only between processes; on one host none is worth a warning.
+  EXPECT_EQ(a["warnings"], nlohmann::json::array());
+  a.erase("warnings");
+  for (auto& [agent_id, agent] : a["agents"].items()) {
+    for (const char* key : {"clock_offset_s", "clock_offset_rtt_s", "clock_offset_exchanges", "clock_offset_warning"}) {
+      agent.erase(key);
+    }
+  }
   for (auto& link : a["links"]) {  // wall-clock measurements: null in sim
-    for (const char* key : {"network_latency_p50", "network_latency_p99", "network_latency_max"}) link.erase(key);
+    for (const char* key : {"network_latency_p50", "network_latency_p99", "network_latency_max",
+                            "clock_offset_correction", "network_latency_corrected_p50",
+                            "network_latency_corrected_p99", "network_latency_corrected_max"}) {
+      link.erase(key);
+    }
   }
   for (auto& link : b["links"]) {
     for (const char* key : {"network_latency_p50", "network_latency_p99", "network_latency_max"}) {
@@ -157,6 +177,29 @@ TEST(Distributed, RealtimeClockConverges) {
   }
 }
 
+// Section V.B as the paper ran it: three Omnis, each its own process at 1 kHz on the wall clock,
+// exchanging r_i over DDS under the time-varying delays with eq. 25 (15 s of the 40 s scenario).
+TEST(Distributed, OmniExperimentConvergesOverDdsInRealTime) {
+  const test::TempDir dir;
+  const auto run = run_tasksync("run " + scenario_path("omni-experiment-delay25.yaml") +
+                                " --set duration=15 --clock realtime --run-id " + run_id("omni") + " --out " +
+                                dir.path().string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const nlohmann::json s = test::read_json(dir.path() / "summary.json");
+  EXPECT_EQ(s["clock"], "realtime");
+  ASSERT_EQ(s["agents"].size(), 3u);
+  for (const auto& [id, agent] : s["agents"].items()) {
+    EXPECT_EQ(agent["dof"], 3);
+    EXPECT_LT(agent["tracking_error_max_after_10s"].get<double>(), 0.005) << "agent " << id;
+  }
+  for (const auto& pair : s["pairs"]) {
+    EXPECT_LT(pair["sync_error_rms_after_5s"].get<double>(), 0.6 * pair["sync_error_rms"].get<double>()) << pair;
+    EXPECT_LT(pair["sync_error_max_after_10s"].get<double>(), 0.003) << pair;
+  }
+  ASSERT_EQ(s["links"].size(), 3u);  // the directed cycle
+  for (const auto& link : s["links"]) EXPECT_GT(link["received"].get<long>(), 14000) << link;
+}
+
 // Over real DDS on the wall clock, with jitter that reorders and 5 % loss: the jitter buffer keeps
 // the effective delay's rate <= 1 on every link (eq. 22's premise) and eq. 25 stays bounded.
 TEST(Distributed, RealtimeJitterBufferKeepsEq22) {
@@ -172,6 +215,54 @@ TEST(Distributed, RealtimeJitterBufferKeepsEq22) {
   }
   for (const auto& [id, agent] : s["agents"].items()) {
     EXPECT_LT(agent["tracking_error_final"].get<double>(), 5e-2) << "agent " << id;
+  }
+}
+
+// Cyclone configs by shipped name, from --dds-config or TASKSYNC_DDS_CONFIG; a config variable that
+// is not set is bad input named before anything starts (Cyclone would expand it to "").
+TEST(Distributed, DdsConfigsByNameAndUnsetVariablesNamed) {
+  const test::TempDir dir;
+  const std::string scenario = scenario_path("paper-sim-delay25.yaml") + " --set duration=0.2";
+  auto r = run_tasksync("run " + scenario + " --dds-config loopback --out " + dir.path().string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  r = run_tasksync("agent " + scenario + " --id 1 --dds-config no-such-config");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--dds-config no-such-config: cannot read the file"), std::string::npos) << r.output;
+  unsetenv("TASKSYNC_IFACE");
+  setenv("TASKSYNC_DDS_CONFIG", "lan-unicast", 1);
+  r = run_tasksync("agent " + scenario + " --id 1");
+  unsetenv("TASKSYNC_DDS_CONFIG");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("TASKSYNC_DDS_CONFIG=lan-unicast: the config uses ${TASKSYNC_IFACE}, which is not set"),
+            std::string::npos)
+      << r.output;
+}
+
+// The coordinator's NTP-style estimate of each agent's clock: on one host the offset is zero, so
+// each estimate lies within its own error bound (half the round trip), and measured latencies
+// are corrected by the offset difference of the link's ends.
+TEST(Distributed, ClockOffsetsOnOneHostLieWithinTheirBound) {
+  const test::TempDir dir;
+  const auto run = run_tasksync("run " + scenario_path("paper-sim-delay25.yaml") +
+                                " --set duration=1 --clock realtime --run-id " + run_id("clock") + " --out " +
+                                dir.path().string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const nlohmann::json s = test::read_json(dir.path() / "summary.json");
+  EXPECT_EQ(s["warnings"], nlohmann::json::array());
+  EXPECT_GT(s["start_wall_time"].get<double>(), 0.0);
+  for (const auto& [id, agent] : s["agents"].items()) {
+    EXPECT_EQ(agent["clock_offset_exchanges"], 8) << id;
+    const double rtt = agent["clock_offset_rtt_s"].get<double>();
+    EXPECT_GT(rtt, 0.0) << id;
+    EXPECT_LE(std::abs(agent["clock_offset_s"].get<double>()), rtt / 2) << id;
+    EXPECT_FALSE(agent["clock_offset_warning"].get<bool>()) << id;
+  }
+  for (const auto& link : s["links"]) {
+    const double correction = s["agents"][std::to_string(link["to"].get<int>())]["clock_offset_s"].get<double>() -
+                              s["agents"][std::to_string(link["from"].get<int>())]["clock_offset_s"].get<double>();
+    EXPECT_DOUBLE_EQ(link["clock_offset_correction"].get<double>(), correction) << link;
+    EXPECT_DOUBLE_EQ(link["network_latency_corrected_p50"].get<double>(),
+                     link["network_latency_p50"].get<double>() - correction) << link;
   }
 }
 

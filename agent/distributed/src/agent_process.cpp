@@ -9,6 +9,9 @@
 #include <boost/asio/signal_set.hpp>
 #include <cstdio>
 
+#include "tasksync/distributed/clock_sync.hpp"
+#include "tasksync/distributed/input_validator.hpp"
+#include "tasksync/distributed/security.hpp"
 #include "tasksync/distributed/wire.hpp"
 #include "tasksync/netem/delay_statistics.hpp"
 #include "tasksync/runtime/config_node.hpp"
@@ -28,49 +31,44 @@ constexpr int kTelemetryBatch = 20;
 /// How long a real-time agent waits for its neighbours' last samples after its own last step.
 constexpr auto kRealtimeDrainGrace = std::chrono::milliseconds(200);
 
-/// Files decoded neighbour outputs into the node. Per incoming link it counts what does not
-/// decode and measures the latency from the sender's publish to this take (CLOCK_REALTIME; it
-/// includes the wait for this agent's next take).
+/// Files the neighbour outputs that pass validation into the node (the rest is counted by the
+/// validator). Per incoming link it measures the latency from the sender's publish to this take
+/// (CLOCK_REALTIME; it includes the wait for this agent's next take).
 class OutputSink final : public transport::Sink {
  public:
-  OutputSink(AgentNode& node, int task_dim)
-      : invalid(node.incoming_links().size(), 0), latency(node.incoming_links().size()), node_(node),
-        task_dim_(task_dim) {}
+  OutputSink(const Scenario& scenario, AgentNode& node)
+      : validator(scenario, node), latency(node.incoming_links().size()), node_(node) {}
 
   void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
-    int slot = -1;
-    for (std::size_t s = 0; s < invalid.size(); ++s) {
-      if (node_.sender_id(static_cast<int>(s)) == static_cast<int>(key)) slot = static_cast<int>(s);
-    }
-    if (slot < 0) return;  // not a neighbour of this agent
     std::int64_t wall_send_ns = 0;
-    if (!wire::decode_output(bytes, task_dim_, codec_, sample_, &wall_send_ns) ||
-        static_cast<std::uint32_t>(sample_.sender) != key) {
-      ++invalid[slot];
-      return;
-    }
-    latency[slot].add(static_cast<double>(realtime_ns() - wall_send_ns) * 1e-9);
+    const wire::OutputVerdict verdict = validator.check(key, bytes, node_.step(), sample_, wall_send_ns);
+    if (!verdict.accepted()) return;
+    latency[verdict.slot].add(static_cast<double>(realtime_ns() - wall_send_ns) * 1e-9);
     node_.receive(sample_);
   }
 
-  std::vector<long> invalid;
+  wire::OutputValidator validator;
   std::vector<netem::DelayStatistics> latency;
 
  private:
   AgentNode& node_;
-  int task_dim_;
-  wire::Codec codec_;
   OutputSample sample_;
 };
 
-/// Collects run-control messages of this run.
+/// Collects run-control messages of this run, and the coordinator's clock probes for this agent.
 class ControlSink final : public transport::Sink {
  public:
-  explicit ControlSink(std::string run_id) : run_id_(std::move(run_id)) {}
-  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+  ControlSink(const Scenario& scenario, const std::string& run_id, int id, bool realtime)
+      : validator(scenario, run_id, realtime, "agent " + std::to_string(id)), id_(static_cast<std::uint32_t>(id)) {}
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
+    const std::int64_t taken_ns = realtime_ns();  // t2 of a clock probe
     wire::RunControl message;
-    if (!wire::decode_control(bytes, message) || message.run_id() != run_id_) return;
-    if (message.kind() == wire::RunControl::START) {
+    if (!validator.check(key, bytes, message)) return;
+    if (message.kind() == wire::RunControl::CLOCK_PROBE && message.agent() == id_) {
+      probe = message;
+      probe_taken_ns = taken_ns;
+      probe_pending = true;
+    } else if (message.kind() == wire::RunControl::START) {
       started = true;
       start_wall_ns = message.start_wall_ns();
     } else if (message.kind() == wire::RunControl::STOP) {
@@ -81,9 +79,13 @@ class ControlSink final : public transport::Sink {
   bool started = false, stopped = false;
   std::int64_t start_wall_ns = 0;
   std::string stop_reason;
+  bool probe_pending = false;  ///< a clock probe awaits its reply
+  wire::RunControl probe;
+  std::int64_t probe_taken_ns = 0;
+  wire::ControlValidator validator;
 
  private:
-  std::string run_id_;
+  std::uint32_t id_;
 };
 
 /// SCHED_FIFO, locked memory and 1 ns timer slack when permitted; warns when not.
@@ -130,9 +132,9 @@ int run_agent(const ProcessOptions& options, int id) {
   }
   int out_degree = 0;
   for (const LinkSpec& link : scenario.links) out_degree += link.from == index ? 1 : 0;
-  transport::DdsTransport net(dds);
-  OutputSink outputs(node, scenario.trajectory.dim());
-  ControlSink control(options.run_id);
+  transport::DdsTransport net(with_security(dds, scenario, agent_identity(id)));
+  OutputSink outputs(scenario, node);
+  ControlSink control(scenario, options.run_id, id, options.clock == Clock::kRealtime);
   wire::Codec codec;
   wire::AgentReport report;
   report.set_agent(id);
@@ -146,12 +148,18 @@ int run_agent(const ProcessOptions& options, int id) {
   const auto deadline_of = [&] { return std::chrono::steady_clock::now() + options.timeout; };
 
   // Discovery: every agent's output writer and reader matched, and the coordinator's telemetry
-  // reader; then READY, then wait for START.
+  // reader; then READY, answering clock probes, then wait for START.
   auto give_up_at = deadline_of();
   bool ready_sent = false;
   while (!control.started && !interrupted && !control.stopped) {
     io.poll();
     net.take(Channel::kControl, control);
+    if (control.probe_pending) {
+      control.probe_pending = false;
+      net.publish(Channel::kControl, id,
+                  wire::encode_control(clock_reply(control.probe, control.probe_taken_ns, realtime_ns())));
+      net.flush();
+    }
     const int in_degree = static_cast<int>(node.incoming_links().size());
     if (!ready_sent && net.matched_writers(Channel::kOutput) >= in_degree &&
         net.matched_readers(Channel::kOutput) >= out_degree && net.matched_readers(Channel::kTelemetry) >= 1) {
@@ -250,6 +258,8 @@ int run_agent(const ProcessOptions& options, int id) {
     io.poll();
   }
   report.set_sent(sent);
+  wire::put_counts(outputs.validator.rejected_unattributed(), *report.mutable_outputs_rejected_unattributed());
+  wire::put_counts(control.validator.rejected(), *report.mutable_control_rejected());
   for (std::size_t slot = 0; slot < node.incoming_links().size(); ++slot) {
     const LinkResult r = node.link_result(static_cast<int>(slot), 0);
     wire::LinkStats* link = report.add_links();
@@ -258,7 +268,9 @@ int run_agent(const ProcessOptions& options, int id) {
     link->set_received(r.counts.received);
     link->set_late_dropped(r.counts.late_dropped);
     link->set_duplicates(r.counts.duplicates);
-    link->set_invalid(outputs.invalid[slot]);
+    const RejectCounts<SampleReject>& invalid = outputs.validator.rejected(static_cast<int>(slot));
+    link->set_invalid(invalid.total());
+    wire::put_counts(invalid, *link->mutable_invalid_by_reason());
     link->set_latency_p50(outputs.latency[slot].quantile(0.5));
     link->set_latency_p99(outputs.latency[slot].quantile(0.99));
     link->set_latency_max(outputs.latency[slot].max());

@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <memory>
 
+#include "tasksync/distributed/clock_sync.hpp"
+#include "tasksync/distributed/input_validator.hpp"
+#include "tasksync/distributed/security.hpp"
 #include "tasksync/distributed/status_server.hpp"
 #include "tasksync/distributed/wire.hpp"
 #include "tasksync/runtime/run_recorder.hpp"
@@ -106,12 +109,12 @@ class TelemetrySink final : public transport::Sink {
 
 class ReadySink final : public transport::Sink {
  public:
-  ReadySink(const Scenario& s, std::string run_id) : s_(s), run_id_(std::move(run_id)), ready(s.agents.size()) {}
-  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+  ReadySink(const Scenario& s, const std::string& run_id, bool realtime)
+      : s_(s), validator(s, run_id, realtime, "coordinator"), ready(s.agents.size()) {}
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
     wire::RunControl m;
-    if (!wire::decode_control(bytes, m) || m.run_id() != run_id_ || m.kind() != wire::RunControl::READY) return;
-    const int i = wire::agent_index(s_, m.agent());
-    if (i >= 0) ready[i] = true;
+    if (!validator.check(key, bytes, m) || m.kind() != wire::RunControl::READY) return;
+    ready[wire::agent_index(s_, m.agent())] = true;  // a known agent: the validator checked
   }
   std::string missing() const {
     std::string out;
@@ -123,9 +126,9 @@ class ReadySink final : public transport::Sink {
 
  private:
   const Scenario& s_;
-  std::string run_id_;
 
  public:
+  wire::ControlValidator validator;
   std::vector<bool> ready;
 };
 
@@ -204,10 +207,11 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code& ec, int) { interrupted = !ec; });
 
-  transport::DdsTransport net(dds_options(options, kCoordinatorWrites, kCoordinatorReads));
+  transport::DdsTransport net(
+      with_security(dds_options(options, kCoordinatorWrites, kCoordinatorReads), scenario, kCoordinatorIdentity));
   RunRecorder recorder(scenario, out_dir);
   TelemetrySink telemetry(scenario, recorder);
-  ReadySink ready(scenario, options.run_id);
+  ReadySink ready(scenario, options.run_id, options.clock == Clock::kRealtime);
   std::unique_ptr<StatusServer> status_server;
   if (options.status_port >= 0) {
     status_server = std::make_unique<StatusServer>(io, static_cast<unsigned short>(options.status_port),
@@ -228,9 +232,27 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
       break;
     }
   }
+  std::vector<ClockEstimate> clocks(scenario.agents.size());
+  std::int64_t start_wall_ns = 0;
   if (failure.empty() && !interrupted) {
+    std::vector<std::uint32_t> ids;
+    for (const AgentSpec& a : scenario.agents) ids.push_back(static_cast<std::uint32_t>(a.id));
+    clocks = probe_clocks(net, options.run_id, ids);
+    std::string offsets;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      char text[96];
+      std::snprintf(text, sizeof text, "%sagent %u %+.3f ms (rtt %.3f ms)", i ? ", " : "", ids[i],
+                    clocks[i].offset * 1e3, clocks[i].round_trip * 1e3);
+      offsets += text;
+    }
+    std::fprintf(stderr, "coordinator: clock offsets against this host: %s\n", offsets.c_str());
+    start_wall_ns = realtime_ns() + (options.clock == Clock::kRealtime ? kRealtimeStartLeadNs : 0);
     publish_control(net, options.run_id, wire::RunControl::START,
-                    options.clock == Clock::kRealtime ? realtime_ns() + kRealtimeStartLeadNs : 0);
+                    options.clock == Clock::kRealtime ? start_wall_ns : 0);
+    // Scripts that act at a scenario time (deploy/netns/lan.sh's link cuts) read this line.
+    std::fprintf(stderr, "coordinator: START%s at wall time %.6f s\n",
+                 options.clock == Clock::kRealtime ? ": t = 0" : " (virtual clock)",
+                 static_cast<double>(start_wall_ns) * 1e-9);
   }
 
   const long total_steps = scenario.steps() + 1;
@@ -263,6 +285,10 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
 
   // Links and loop statistics from the agents' reports.
   nlohmann::json loops = nlohmann::json::object();
+  // Input validation's drops that belong to no link (docs/reliability.md).
+  nlohmann::json rejected_outputs = nlohmann::json::object();
+  nlohmann::json rejected_control = {{"coordinator", ready.validator.rejected().to_json()}};
+  std::vector<LinkLatency> latency(scenario.links.size(), {NAN, NAN, NAN});  // NaN: no report
   for (const auto& report : telemetry.reports()) {
     if (!report) continue;
     for (const wire::LinkStats& l : report->links()) {
@@ -277,7 +303,7 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
         r.counts.lost = std::max(0L, r.counts.sent - r.counts.received);
         r.counts.late_dropped = static_cast<long>(l.late_dropped());
         r.counts.duplicates = static_cast<long>(l.duplicates());
-        r.counts.invalid = static_cast<long>(l.invalid());
+        r.counts.invalid.add_named(l.invalid_by_reason());
         r.counts.reordered = static_cast<long>(l.reordered());
         r.delay_p50 = l.delay_p50();
         r.delay_p99 = l.delay_p99();
@@ -285,6 +311,7 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
         r.latency_p50 = l.latency_p50();
         r.latency_p99 = l.latency_p99();
         r.latency_max = l.latency_max();
+        latency[k] = {r.latency_p50, r.latency_p99, r.latency_max};
         r.effective_p50 = l.effective_p50();
         r.effective_max = l.effective_max();
         r.effective_rate_max = l.effective_rate_max();
@@ -301,6 +328,12 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
                                                 {"lateness_max", l.lateness_max()},
                                                 {"sched_fifo", l.realtime_scheduling()}};
     }
+    RejectCounts<SampleReject> outputs;
+    outputs.add_named(report->outputs_rejected_unattributed());
+    rejected_outputs[std::to_string(report->agent())] = outputs.to_json();
+    RejectCounts<ControlReject> control;
+    control.add_named(report->control_rejected());
+    rejected_control[std::to_string(report->agent())] = control.to_json();
   }
   nlohmann::json run_keys = {{"mode", "run"},
                              {"clock", to_string(options.clock)},
@@ -311,7 +344,14 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   if (!failure.empty()) run_keys["error"] = failure;
   if (interrupted) run_keys["error"] = "interrupted by a signal";
   if (!loops.empty()) run_keys["loop"] = loops;
-  recorder.finish(run_keys, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+  run_keys["rejected"] = {{"outputs_unattributed", rejected_outputs}, {"control", rejected_control}};
+  if (options.clock == Clock::kRealtime && start_wall_ns > 0) run_keys["start_wall_time"] = start_wall_ns * 1e-9;
+  std::vector<std::string> warnings;
+  const SummaryAdditions clock_keys = clock_summary(scenario, clocks, start_wall_ns > 0, latency, warnings);
+  for (const std::string& w : warnings) std::fprintf(stderr, "coordinator: warning: %s\n", w.c_str());
+  run_keys["warnings"] = warnings;
+  recorder.finish(run_keys, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(),
+                  clock_keys);
   if (!failure.empty()) std::fprintf(stderr, "coordinator: run failed: %s\n", failure.c_str());
   return status == "ok" ? 0 : 1;
 }

@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -11,18 +12,61 @@ namespace tasksync {
 
 const char* to_string(Clock clock) { return clock == Clock::kVirtual ? "virtual" : "realtime"; }
 
+namespace {
+
+/// Cyclone expands ${NAME} in a config's values and an unset NAME becomes "", which fails later
+/// and obscurely ("interface  not found") or not at all (no peer): name it here instead. The
+/// ${NAME:-default} forms are left to Cyclone; comments are not expanded.
+void check_variables_set(const std::string& config, const std::string& source) {
+  std::string text = config;
+  for (std::size_t open; (open = text.find("<!--")) != std::string::npos;) {
+    const std::size_t close = text.find("-->", open);
+    text.erase(open, close == std::string::npos ? std::string::npos : close + 3 - open);
+  }
+  for (std::size_t at = text.find("${"); at != std::string::npos; at = text.find("${", at + 2)) {
+    const std::size_t end = text.find_first_not_of(
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_", at + 2);
+    if (end == std::string::npos || text[end] != '}') continue;
+    const std::string name = text.substr(at + 2, end - at - 2);
+    const char* value = std::getenv(name.c_str());
+    if (!value || !*value) {
+      throw ConfigError(source + ": the config uses ${" + name + "}, which is not set (docs/deploy.md)");
+    }
+  }
+}
+
+/// The Cyclone config text named by --dds-config, else by TASKSYNC_DDS_CONFIG: a shipped name
+/// (deploy/cyclonedds/<name>[.xml], compiled in) or a file. Empty when neither is given.
+std::string config_text(const std::string& option) {
+  const char* env = std::getenv("TASKSYNC_DDS_CONFIG");
+  const std::string name = !option.empty() ? option : env ? env : "";
+  if (name.empty()) return "";
+  const std::string source = (!option.empty() ? "--dds-config " : "TASKSYNC_DDS_CONFIG=") + name;
+  std::string text;
+  if (const char* shipped = transport::shipped_config(name)) {
+    text = shipped;
+  } else {
+    std::ifstream file(name);
+    if (!file) {
+      throw ConfigError(source + ": cannot read the file (or name a shipped config: " +
+                        transport::shipped_config_names() + ")");
+    }
+    std::stringstream content;
+    content << file.rdbuf();
+    text = content.str();
+  }
+  check_variables_set(text, source);
+  return text;
+}
+
+}  // namespace
+
 transport::DdsOptions dds_options(const ProcessOptions& o, std::array<bool, transport::kChannelCount> write,
                                   std::array<bool, transport::kChannelCount> read) {
   transport::DdsOptions d;
   d.run_id = o.run_id;
   d.domain = o.domain;
-  if (!o.dds_config.empty()) {
-    std::ifstream file(o.dds_config);
-    if (!file) throw ConfigError("--dds-config " + o.dds_config + ": cannot read the file");
-    std::stringstream text;
-    text << file.rdbuf();
-    d.config = text.str();
-  }
+  d.config = config_text(o.dds_config);
   d.realtime_outputs = o.clock == Clock::kRealtime;
   d.batch_writes = o.clock == Clock::kVirtual;
   d.write = write;

@@ -8,7 +8,7 @@ namespace tasksync {
 
 int max_dof(const Scenario& s) {
   int n = 0;
-  for (const AgentSpec& a : s.agents) n = std::max(n, static_cast<int>(a.links.size()));
+  for (const AgentSpec& a : s.agents) n = std::max(n, a.plant.dof());
   return n;
 }
 
@@ -68,7 +68,7 @@ void RunRecorder::record(std::span<const StepTelemetry> agents) {
   ++recorded_;
 }
 
-nlohmann::json RunRecorder::finish(nlohmann::json run_keys, double wall_seconds) {
+nlohmann::json RunRecorder::finish(nlohmann::json run_keys, double wall_seconds, const SummaryAdditions& additions) {
   csv_.close();
   const bool links_ok = std::ferror(links_csv_) == 0 && std::fclose(links_csv_) == 0;
   links_csv_ = nullptr;
@@ -79,6 +79,8 @@ nlohmann::json RunRecorder::finish(nlohmann::json run_keys, double wall_seconds)
                             {"Ks", scenario_.ks}};
   summary.update(run_keys);
   summary.update(metrics_.summary());
+  for (const auto& [id, keys] : additions.agents.items()) summary["agents"][id].update(keys);
+  for (std::size_t k = 0; k < additions.links.size(); ++k) summary["links"][k].update(additions.links[k]);
   summary["wall_seconds"] = wall_seconds;
   const auto path = out_dir_ / "summary.json";
   std::ofstream file(path);

@@ -2,7 +2,11 @@
 
 #include <dds/dds.h>
 
+#include <cctype>
+#include <cstdio>
 #include <cstdlib>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include "envelope.h"
@@ -13,8 +17,10 @@ namespace {
 
 /// Every Cyclone return code passes through here (STYLE 5).
 dds_entity_t check(dds_entity_t rc, const char* what) {
-  if (rc < 0) throw std::runtime_error(std::string("DDS ") + what + " failed: " + dds_strretcode(rc));
-  return rc;
+  if (rc >= 0) return rc;
+  const std::string message = std::string("DDS ") + what + " failed: " + dds_strretcode(rc);
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw SecurityError(message);  // access control said no
+  throw std::runtime_error(message);
 }
 
 const char* channel_name(int c) {
@@ -40,9 +46,80 @@ dds_qos_t* channel_qos(int c, bool realtime_outputs, bool reader) {
   return qos;
 }
 
+/// Participant QoS that loads Cyclone's security plugins (dds_security_auth, _ac, _crypto, from
+/// libddsc0debian) with one identity's files: on the participant rather than in the XML, so
+/// that whichever domain config is in use (loopback, LAN, CYCLONEDDS_URI) stays as it is.
+dds_qos_t* security_qos(const DdsSecurity& s) {
+  dds_qos_t* qos = dds_create_qos();
+  const auto file = [](const std::string& path) { return "file:" + path; };
+  dds_qset_prop(qos, "dds.sec.auth.library.path", "dds_security_auth");
+  dds_qset_prop(qos, "dds.sec.auth.library.init", "init_authentication");
+  dds_qset_prop(qos, "dds.sec.auth.library.finalize", "finalize_authentication");
+  dds_qset_prop(qos, "dds.sec.auth.identity_ca", file(s.identity_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", file(s.identity_certificate).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.private_key", file(s.private_key).c_str());
+  dds_qset_prop(qos, "dds.sec.access.library.path", "dds_security_ac");
+  dds_qset_prop(qos, "dds.sec.access.library.init", "init_access_control");
+  dds_qset_prop(qos, "dds.sec.access.library.finalize", "finalize_access_control");
+  dds_qset_prop(qos, "dds.sec.access.permissions_ca", file(s.permissions_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.access.governance", file(s.governance).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions", file(s.permissions).c_str());
+  dds_qset_prop(qos, "dds.sec.crypto.library.path", "dds_security_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.init", "init_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.finalize", "finalize_crypto");
+  return qos;
+}
+
+/// While alive, collects the errors Cyclone logs (other messages still go to stderr): when DDS
+/// Security refuses a participant, the call returns a bare error code and the log alone says
+/// why. The sink is process-wide; Cyclone's default returns at destruction.
+class SecurityLog {
+ public:
+  SecurityLog() { dds_set_log_sink(&SecurityLog::collect, this); }
+  ~SecurityLog() { dds_set_log_sink(nullptr, nullptr); }
+  SecurityLog(const SecurityLog&) = delete;
+  SecurityLog& operator=(const SecurityLog&) = delete;
+  std::string errors() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return errors_;
+  }
+
+ private:
+  static void collect(void* self, const dds_log_data_t* data) {
+    std::string message(data->message, data->size);
+    while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back()))) message.pop_back();
+    // A secured peer announcing itself before this process's participant exists is turned away
+    // until its next announcement: expected while a group starts, so not worth a warning.
+    if (message.starts_with("Remote secure participant ") && message.ends_with(" not allowed")) return;
+    if (!(data->priority & (DDS_LC_ERROR | DDS_LC_FATAL))) {
+      std::fprintf(stderr, "%s\n", message.c_str());
+      return;
+    }
+    auto* log = static_cast<SecurityLog*>(self);
+    const std::lock_guard<std::mutex> lock(log->mutex_);
+    log->errors_ += (log->errors_.empty() ? "" : "; ") + message;
+  }
+  std::mutex mutex_;
+  std::string errors_;
+};
+
 }  // namespace
 
-const char* loopback_config() { return kLoopbackConfig; }
+const char* loopback_config() { return shipped_config("loopback"); }
+
+const char* shipped_config(std::string name) {
+  if (name.ends_with(".xml")) name.resize(name.size() - 4);
+  for (const ShippedConfig& c : kShippedConfigs) {
+    if (name == c.name) return c.text;
+  }
+  return nullptr;
+}
+
+std::string shipped_config_names() {
+  std::string names;
+  for (const ShippedConfig& c : kShippedConfigs) names += (names.empty() ? "" : ", ") + std::string(c.name);
+  return names;
+}
 
 struct DdsTransport::Entities {
   dds_entity_t domain = 0;
@@ -53,8 +130,10 @@ struct DdsTransport::Entities {
 };
 
 DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>()) {
+  std::optional<SecurityLog> security_log;
+  if (o.security) security_log.emplace();
   const char* env = std::getenv("CYCLONEDDS_URI");
-  const std::string config = !o.config.empty() ? o.config : (env && *env) ? std::string() : kLoopbackConfig;
+  const std::string config = !o.config.empty() ? o.config : (env && *env) ? std::string() : loopback_config();
   if (!config.empty()) {
     // An explicit configuration for this process's domain; if another transport of this process
     // created the domain already, it is shared.
@@ -63,11 +142,16 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
     else if (domain != DDS_RETCODE_PRECONDITION_NOT_MET) check(domain, "create_domain");
   }
   dds_write_set_batch(o.batch_writes);
+  std::string topic_in_setup;  ///< for a refusal's message
   try {
-    e_->participant = check(dds_create_participant(o.domain, nullptr, nullptr), "create_participant");
+    dds_qos_t* participant_qos = o.security ? security_qos(*o.security) : nullptr;
+    e_->participant = dds_create_participant(o.domain, participant_qos, nullptr);
+    dds_delete_qos(participant_qos);
+    check(e_->participant, "create_participant");
     e_->waitset = check(dds_create_waitset(e_->participant), "create_waitset");
     const std::string prefix = "tasksync_" + o.run_id + "_";
     auto topic_named = [&](const std::string& name) {
+      topic_in_setup = prefix + name;
       return check(dds_create_topic(e_->participant, &tasksync_Envelope_desc, (prefix + name).c_str(), nullptr, nullptr),
                    "create_topic");
     };
@@ -98,9 +182,17 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
         check(dds_waitset_attach(e_->waitset, condition, c), "waitset_attach");
       }
     }
-  } catch (...) {
+  } catch (const std::exception& e) {
+    const std::string security_errors = security_log ? security_log->errors() : "";
     if (e_->participant > 0) dds_delete(e_->participant);
     if (e_->domain > 0) dds_delete(e_->domain);
+    // Cyclone refuses a participant with a bare error and logs why; an endpoint, with a code.
+    if (o.security && (!security_errors.empty() || dynamic_cast<const SecurityError*>(&e))) {
+      throw SecurityError(std::string(e.what()) + ": DDS Security refused identity " +
+                          o.security->identity_certificate +
+                          (topic_in_setup.empty() ? "" : " on topic " + topic_in_setup) + ": " +
+                          (security_errors.empty() ? "not granted by " + o.security->permissions : security_errors));
+    }
     throw;
   }
 }

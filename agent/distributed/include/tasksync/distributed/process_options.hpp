@@ -23,7 +23,10 @@ struct ProcessOptions {
   std::string run_id = "default";      ///< topic prefix shared by one run's processes
   Clock clock = Clock::kVirtual;
   std::uint32_t domain = 0;
-  std::string dds_config;              ///< Cyclone XML; empty: CYCLONEDDS_URI or loopback
+  /// Cyclone XML file, or the name of a config of deploy/cyclonedds (compiled in: loopback,
+  /// lan-multicast, lan-unicast, ...); empty: TASKSYNC_DDS_CONFIG (same forms), else
+  /// CYCLONEDDS_URI, else loopback.
+  std::string dds_config;
   /// How long to wait for discovery, START, or a neighbour's sample before giving up.
   std::chrono::seconds timeout{60};
   /// Coordinator: serve /status and /metrics on 127.0.0.1 at this port (0: any free one, printed);

@@ -10,6 +10,13 @@
 
 namespace tasksync {
 
+/// Keys a caller adds inside summary.json's metric objects: per agent (by id, as in summary.json)
+/// and per directed link (scenario order; an empty object adds nothing).
+struct SummaryAdditions {
+  nlohmann::json agents = nlohmann::json::object();
+  std::vector<nlohmann::json> links;
+};
+
 class RunRecorder {
  public:
   /// @throws std::runtime_error when out_dir or its files cannot be created.
@@ -26,8 +33,8 @@ class RunRecorder {
   long steps_recorded() const { return recorded_; }
 
   /// Closes timeseries.csv and writes summary.json: `run_keys` (mode, clock, status, ...) then
-  /// the metrics and wall_seconds. Returns the summary.
-  nlohmann::json finish(nlohmann::json run_keys, double wall_seconds);
+  /// the metrics with `additions`, and wall_seconds. Returns the summary.
+  nlohmann::json finish(nlohmann::json run_keys, double wall_seconds, const SummaryAdditions& additions = {});
 
  private:
   const Scenario& scenario_;

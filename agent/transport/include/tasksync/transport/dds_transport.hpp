@@ -4,12 +4,32 @@
 
 #include <array>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "tasksync/transport/transport.hpp"
 
 namespace tasksync::transport {
+
+/// DDS Security files of one identity (docs/security.md), as paths: Cyclone's authentication,
+/// access-control and cryptography plugins are configured with them on the participant.
+struct DdsSecurity {
+  std::string identity_ca;           ///< signs every participant's certificate
+  std::string identity_certificate;  ///< this process's certificate (its subject is its name)
+  std::string private_key;           ///< this process's key
+  std::string permissions_ca;        ///< signs the two documents below
+  std::string governance;            ///< S/MIME-signed governance document
+  std::string permissions;           ///< S/MIME-signed permissions document
+};
+
+/// DDS Security refused this process's identity or one of its endpoints: the material does not
+/// allow what the process asked for (the message says what, in Cyclone's words).
+class SecurityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct DdsOptions {
   std::string run_id;        ///< topic prefix: concurrent runs and parallel tests never cross
@@ -28,6 +48,9 @@ struct DdsOptions {
   /// subscribes to.
   std::uint32_t output_sender = 0;
   std::vector<std::uint32_t> output_subscriptions;
+  /// Authentication, access control and encryption with these files; none: plain DDS. One
+  /// secured identity per process: Cyclone's access control keeps the first one per domain.
+  std::optional<DdsSecurity> security;
 };
 
 /// Depth of the real-time output readers' keep-last history [samples].
@@ -35,6 +58,11 @@ inline constexpr int kRealtimeOutputDepth = 64;
 
 /// The loopback configuration shipped as deploy/cyclonedds/loopback.xml.
 const char* loopback_config();
+/// The configuration shipped as deploy/cyclonedds/<name>.xml (`name` with or without .xml:
+/// `loopback`, `lan-multicast`, `lan-unicast`, ...), or nullptr.
+const char* shipped_config(std::string name);
+/// The shipped configurations' names, comma-separated.
+std::string shipped_config_names();
 
 /// The QoS an endpoint actually carries, read back from DDS (docs/transport.md lists the choices).
 struct QosSummary {
@@ -46,7 +74,8 @@ struct QosSummary {
 
 class DdsTransport final : public Transport {
  public:
-  /// @throws std::runtime_error naming the DDS call and its return code.
+  /// @throws std::runtime_error naming the DDS call and its return code; SecurityError when DDS
+  /// Security refuses the participant or an endpoint.
   explicit DdsTransport(const DdsOptions& options);
   ~DdsTransport() override;
 
