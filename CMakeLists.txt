@@ -9,7 +9,22 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports false -Wrestrict positives inside std::string concatenation (GCC PR 105329).
-add_compile_options(-Wno-restrict)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
+
+# The libFuzzer targets (tests/fuzz, docs/reliability.md) in a build of their own, with clang:
+# everything compiled under ASan and UBSan, with assertions (no NDEBUG) and libstdc++'s checks;
+# tests/fuzz adds coverage instrumentation where the input goes.
+option(TASKSYNC_FUZZ "Build the libFuzzer targets under ASan + UBSan (needs clang)" OFF)
+if(TASKSYNC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TASKSYNC_FUZZ needs clang for libFuzzer: configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -O1 -UNDEBUG -D_GLIBCXX_ASSERTIONS)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(CTest)  # defines BUILD_TESTING
 
@@ -21,6 +36,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(CycloneDDS REQUIRED)
+find_package(OpenSSL REQUIRED)  # libcrypto: checks DDS Security material before Cyclone does
 find_package(Threads REQUIRED)
 
 add_subdirectory(proto)
@@ -32,4 +48,7 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests)
+endif()
+if(TASKSYNC_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

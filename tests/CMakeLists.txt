@@ -13,7 +13,9 @@ endfunction()
 
 tasksync_test(plant_tests
   plant/planar_arm_test.cpp
-  plant/arm_plant_test.cpp)
+  plant/omni_test.cpp
+  plant/arm_plant_test.cpp
+  plant/simulated_arm_test.cpp)
 tasksync_test(netem_tests
   netem/delay_model_test.cpp
   netem/sample_history_test.cpp
@@ -29,15 +31,28 @@ tasksync_test(runtime_tests
   runtime/scenario_test.cpp
   runtime/simulator_test.cpp
   runtime/paper_claims_test.cpp
+  runtime/omni_experiment_test.cpp
   runtime/cli_test.cpp)
 add_dependencies(runtime_tests tasksync)
 tasksync_test(distributed_tests
   distributed/wire_test.cpp
+  distributed/input_validator_test.cpp
   distributed/transport_test.cpp
+  distributed/clock_sync_test.cpp
   distributed/integration_test.cpp)
 target_link_libraries(distributed_tests PRIVATE tasksync::distributed)
 add_dependencies(distributed_tests tasksync)
 # Its own binary: it replaces the global allocator to count allocations.
 tasksync_test(allocation_tests runtime/allocation_test.cpp)
+target_link_libraries(allocation_tests PRIVATE tasksync::wire)
+
+# The libFuzzer target under ASan + UBSan, in a clang build of its own next to this one, for at
+# least 10^5 inputs (tests/fuzz/run_fuzzer.sh, docs/reliability.md). Serial: it compiles with
+# both cores, and the real-time tests must not share them.
+add_test(NAME fuzz.receive_path COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz)
+set_tests_properties(fuzz.receive_path PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 2400)
 
 add_subdirectory(bench)
+add_subdirectory(netns)
+add_subdirectory(docker)
+add_subdirectory(security)

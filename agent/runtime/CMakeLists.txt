@@ -1,8 +1,10 @@
 add_library(tasksync_runtime
   src/config_node.cpp
   src/scenario.cpp
+  src/plant_spec.cpp
   src/agent_core.cpp
   src/run_metrics.cpp
+  src/reject_counts.cpp
   src/agent_node.cpp
   src/run_recorder.cpp
   src/timeseries_writer.cpp

@@ -1,63 +1,15 @@
-// Protobuf encoding round trips, and the validation Protobuf itself does not do.
+// Protobuf encoding round trips, and the validation Protobuf itself does not do. Received outputs
+// and run control: input_validator_test.cpp.
 
 #include "tasksync/distributed/wire.hpp"
 
 #include <gtest/gtest.h>
-
-#include <cmath>
 
 #include "eigen_compare.hpp"
 #include "runtime/run_helpers.hpp"
 
 namespace tasksync {
 namespace {
-
-OutputSample sample() {
-  OutputSample s;
-  s.sender = 3;
-  s.step = 1234;
-  s.send_time = 1.234;
-  s.r = Eigen::Vector2d(0.5, -1.5);
-  s.x = Eigen::Vector2d(1.2, 0.9);
-  return s;
-}
-
-TEST(Wire, OutputRoundTrip) {
-  wire::Codec codec;
-  const auto bytes = wire::encode_output(sample(), 42, codec);
-  const std::vector<std::uint8_t> copy(bytes.begin(), bytes.end());
-  OutputSample out;
-  std::int64_t wall = 0;
-  ASSERT_TRUE(wire::decode_output(copy, 2, codec, out, &wall));
-  EXPECT_EQ(out.sender, 3);
-  EXPECT_EQ(out.step, 1234);
-  EXPECT_EQ(out.send_time, 1.234);
-  EXPECT_EQ(wall, 42);
-  EXPECT_TRUE(test::matrices_near(out.r, sample().r, 0.0));
-  EXPECT_TRUE(test::matrices_near(out.x, sample().x, 0.0));
-}
-
-TEST(Wire, RejectsInvalidOutputs) {
-  wire::Codec codec;
-  OutputSample out;
-  auto encoded = [&](OutputSample s) {
-    const auto bytes = wire::encode_output(s, 0, codec);
-    return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
-  };
-  EXPECT_FALSE(wire::decode_output(encoded(sample()), 3, codec, out));  // wrong task dimension
-  OutputSample bad = sample();
-  bad.r[1] = std::nan("");
-  EXPECT_FALSE(wire::decode_output(encoded(bad), 2, codec, out));
-  bad = sample();
-  bad.send_time = -1.0;
-  EXPECT_FALSE(wire::decode_output(encoded(bad), 2, codec, out));
-  std::vector<std::uint8_t> truncated = encoded(sample());
-  truncated.resize(truncated.size() - 3);
-  EXPECT_FALSE(wire::decode_output(truncated, 2, codec, out));
-  const std::vector<std::uint8_t> garbage{0xff, 0xff, 0xff, 0xff, 0x0f};
-  EXPECT_FALSE(wire::decode_output(garbage, 2, codec, out));
-  EXPECT_FALSE(wire::decode_output({}, 2, codec, out));  // empty: parses, but has no r
-}
 
 TEST(Wire, TelemetryRoundTripChecksTheScenario) {
   const Scenario s = load_scenario(test::scenario_path("paper-sim-sync.yaml"));

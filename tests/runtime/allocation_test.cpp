@@ -8,6 +8,7 @@
 #include <new>
 
 #include "run_helpers.hpp"
+#include "tasksync/distributed/input_validator.hpp"
 #include "tasksync/runtime/agent_node.hpp"
 
 namespace {
@@ -26,20 +27,21 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace tasksync {
 namespace {
 
-TEST(Allocation, ControlStepDoesNotAllocate) {
-  const Scenario s = load_scenario(test::scenario_path("paper-sim-delay25.yaml"), {"integrator.substeps=2"});
+/// Counts allocations over 500 steps of every agent of a scenario, as `sim` and the agent
+/// processes run them: outputs, receive, finish.
+long allocations_per_500_steps(const std::string& scenario) {
+  const Scenario s = load_scenario(test::scenario_path(scenario), {"integrator.substeps=2"});
   std::vector<std::unique_ptr<AgentNode>> nodes;
   for (size_t i = 0; i < s.agents.size(); ++i) nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i)));
   std::vector<OutputSample> outputs(nodes.size());
   std::vector<StepTelemetry> telemetry(nodes.size());
-  // The step of every agent as `sim` and the agent processes run it: outputs, receive, finish.
   auto step = [&](long k) {
-    for (size_t i = 0; i < nodes.size(); ++i) ASSERT_EQ(nodes[i]->begin_step(k, outputs[i]), StepStatus::kOk);
+    for (size_t i = 0; i < nodes.size(); ++i) EXPECT_EQ(nodes[i]->begin_step(k, outputs[i]), StepStatus::kOk);
     for (const OutputSample& out : outputs) {
       for (auto& node : nodes) node->receive(out);
     }
     for (size_t i = 0; i < nodes.size(); ++i) {
-      ASSERT_TRUE(nodes[i]->has_inputs_for(k));
+      EXPECT_TRUE(nodes[i]->has_inputs_for(k));
       nodes[i]->finish_step(k, false, telemetry[i]);
     }
   };
@@ -48,8 +50,52 @@ TEST(Allocation, ControlStepDoesNotAllocate) {
   g_counting = true;
   for (long k = 1; k <= 500; ++k) step(k);
   g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_GT(telemetry[0].r.norm(), 0.0);
+  return g_allocations.load();
+}
+
+TEST(Allocation, ControlStepDoesNotAllocate) {
+  EXPECT_EQ(allocations_per_500_steps("paper-sim-delay25.yaml"), 0);
+}
+
+TEST(Allocation, OmniStepWithKdlGroundTruthDoesNotAllocate) {
+  EXPECT_EQ(allocations_per_500_steps("omni-experiment-delay25.yaml"), 0);
+}
+
+// An agent process's receive path: encode, decode and validate, file, through jitter buffers.
+TEST(Allocation, ValidatedReceivePathDoesNotAllocate) {
+  const Scenario s = load_scenario(test::scenario_path("paper-sim-delay25-jitter.yaml"));
+  std::vector<std::unique_ptr<AgentNode>> nodes;
+  for (size_t i = 0; i < s.agents.size(); ++i) nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i)));
+  AgentNode& receiver = *nodes[0];
+  wire::OutputValidator validator(s, receiver);
+  wire::Codec codec;
+  std::vector<OutputSample> outputs(nodes.size());
+  std::vector<StepTelemetry> telemetry(nodes.size());
+  OutputSample decoded;
+  long accepted = 0;
+  auto step = [&](long k) {
+    for (size_t i = 0; i < nodes.size(); ++i) ASSERT_EQ(nodes[i]->begin_step(k, outputs[i]), StepStatus::kOk);
+    for (size_t slot = 0; slot < receiver.incoming_links().size(); ++slot) {
+      const OutputSample& out = outputs[s.links[receiver.incoming_links()[slot]].from];
+      std::int64_t wall = 0;
+      const auto bytes = wire::encode_output(out, 1'700'000'000'000'000'000, codec);
+      ASSERT_TRUE(validator.check(static_cast<std::uint32_t>(out.sender), bytes, k, decoded, wall).accepted());
+      ++accepted;
+      receiver.receive(decoded);
+    }
+    for (const OutputSample& out : outputs) {
+      for (size_t i = 1; i < nodes.size(); ++i) nodes[i]->receive(out);
+    }
+    for (size_t i = 0; i < nodes.size(); ++i) nodes[i]->finish_step(k, false, telemetry[i]);
+  };
+  step(0);
+  g_allocations = 0;
+  g_counting = true;
+  for (long k = 1; k <= 500; ++k) step(k);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(accepted, 501 * static_cast<long>(receiver.incoming_links().size()));
 }
 
 TEST(Allocation, CounterSeesAllocations) {  // the instrument works

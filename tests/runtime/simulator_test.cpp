@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "run_helpers.hpp"
+#include "tasksync/runtime/reject_counts.hpp"
 
 namespace tasksync {
 namespace {
@@ -46,6 +47,10 @@ TEST(Simulator, WritesTheOutputContract) {
     EXPECT_TRUE(j["links"][0].contains(key)) << key;
   }
   EXPECT_EQ(j["links"][0]["sent"], 1001);
+  // In memory nothing is invalid; the breakdown is there, every reason at 0.
+  EXPECT_EQ(j["links"][0]["invalid"], 0);
+  EXPECT_EQ(j["links"][0]["invalid_by_reason"].size(), static_cast<std::size_t>(SampleReject::kCount));
+  for (const auto& [reason, count] : j["links"][0]["invalid_by_reason"].items()) EXPECT_EQ(count, 0) << reason;
 
   const test::Csv csv = test::read_csv(dir.path() / "timeseries.csv");
   const std::vector<std::string> expected_prefix{"t", "agent", "x0", "x1", "xd0", "xd1", "q0", "q1", "q2",

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "tasksync/distributed/security.hpp"
 #include "tasksync/runtime/scenario.hpp"
 
 extern char** environ;
@@ -109,6 +110,7 @@ void stop_all(std::vector<Child>& children) {
 
 int run_launcher(const LaunchOptions& o) {
   const Scenario scenario = load_scenario(o.process.scenario_file, o.process.overrides);  // bad input: exit 2
+  check_security_material(scenario);  // a bad file stops the run before any process starts (exit 2)
   const std::string self = self_path();
 
   struct sigaction action {};

@@ -46,20 +46,8 @@ std::span<const std::uint8_t> encode_output(const OutputSample& s, std::int64_t 
   m.set_wall_send_ns(wall_send_ns);
   put(s.r, m.mutable_r());
   put(s.x, m.mutable_x());
+  codec.buffer.reserve(max_output_bytes(kMaxTaskDim));  // no reallocation as the step's varint grows
   return serialize(m, codec);
-}
-
-bool decode_output(std::span<const std::uint8_t> bytes, int task_dim, Codec& codec, OutputSample& out,
-                   std::int64_t* wall_send_ns) {
-  AgentOutput& m = codec.output;
-  if (!m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) return false;
-  if (!std::isfinite(m.send_time()) || m.send_time() < 0.0) return false;
-  if (!get(m.r(), task_dim, out.r) || !get(m.x(), task_dim, out.x)) return false;
-  out.sender = static_cast<int>(m.sender());
-  out.step = static_cast<long>(m.step());
-  out.send_time = m.send_time();
-  if (wall_send_ns) *wall_send_ns = m.wall_send_ns();
-  return true;
 }
 
 void append_step(const tasksync::StepTelemetry& s, Codec& codec) {
@@ -104,7 +92,7 @@ bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, tasksyn
   const int index = agent_index(scenario, m.agent());
   if (index < 0 || m.step() > static_cast<std::uint64_t>(scenario.steps())) return false;
   const int m_dim = scenario.trajectory.dim();
-  const int n = static_cast<int>(scenario.agents[index].links.size());
+  const int n = scenario.agents[index].plant.dof();
   const int p = static_cast<int>(scenario.agents[index].theta_hat0.size());
   if (!(get(m.x(), m_dim, out.x) && get(m.xd(), m_dim, out.xd) && get(m.r(), m_dim, out.r) &&
         get(m.tau(), m_dim, out.tau) && get(m.q(), n, out.q) && get(m.jt_tau(), n, out.jt_tau) &&

@@ -40,6 +40,7 @@ AgentNode::AgentNode(const Scenario& scenario, int index)
 
 StepStatus AgentNode::begin_step(long k, OutputSample& out) {
   const double t = k * scenario_.dt;
+  step_ = k;
   desired_ = scenario_.trajectory.at(t);
   const StepStatus status = core_.compute_output(desired_);
   out.sender = core_.id();

@@ -115,7 +115,7 @@ nlohmann::json RunMetrics::summary() const {
   for (size_t i = 0; i < agents_.size(); ++i) {
     const AgentTrack& a = agents_[i];
     agents[std::to_string(a.id)] = {
-        {"dof", scenario_.agents[i].links.size()},
+        {"dof", scenario_.agents[i].plant.dof()},
         {"tracking_error_final", a.tracking_final},
         {"tracking_error_max_after_10s", number_or_null(a.tracking_max_after_10)},
         {"tracking_error_rms_after_5s", rms_or_null(a.tracking_sq_after_5, a.count_after_5)},
@@ -156,7 +156,8 @@ nlohmann::json RunMetrics::summary() const {
                      {"lost", l.result.counts.lost},
                      {"late_dropped", l.result.counts.late_dropped},
                      {"duplicates", l.result.counts.duplicates},
-                     {"invalid", l.result.counts.invalid},
+                     {"invalid", l.result.counts.invalid.total()},
+                     {"invalid_by_reason", l.result.counts.invalid.to_json()},
                      {"reordered", l.result.counts.reordered}});
   }
   return {{"agents", agents},

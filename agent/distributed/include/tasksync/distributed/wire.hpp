@@ -1,7 +1,8 @@
 #pragma once
-// Protobuf encoding of what crosses the network (proto/tasksync.proto). Decoding validates: a
-// message that parses but carries wrong sizes, non-finite numbers or unknown agents is invalid
-// (Protobuf itself accepts all of those).
+// Protobuf encoding of what crosses the network (proto/tasksync.proto). Received outputs and
+// run-control messages are decoded and validated by input_validator.hpp; telemetry by
+// parse_telemetry and decode_step here. Protobuf itself accepts wrong sizes, non-finite numbers
+// and unknown agents: the checks are ours.
 
 #include <cstdint>
 #include <span>
@@ -20,10 +21,11 @@ struct Codec {
   std::vector<std::uint8_t> buffer;
 };
 
+/// The longest encoding of an AgentOutput of task dimension m: 41 + 16 m bytes (every varint at
+/// its longest, r and X packed).
+constexpr std::size_t max_output_bytes(int task_dim) { return 41 + 16 * static_cast<std::size_t>(task_dim); }
+
 std::span<const std::uint8_t> encode_output(const OutputSample& sample, std::int64_t wall_send_ns, Codec& codec);
-/// @return false when the bytes do not parse or the sample is not valid for task dimension m.
-bool decode_output(std::span<const std::uint8_t> bytes, int task_dim, Codec& codec, OutputSample& out,
-                   std::int64_t* wall_send_ns = nullptr);
 
 /// Appends one step to the telemetry batch being built in `codec`.
 void append_step(const tasksync::StepTelemetry& step, Codec& codec);

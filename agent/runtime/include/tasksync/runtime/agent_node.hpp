@@ -73,6 +73,8 @@ class AgentNode {
 
   /// Phase 1 of step k: the output sample to publish. status != kOk ends the run.
   StepStatus begin_step(long k, OutputSample& out);
+  /// The step begun last; -1 before the first.
+  long step() const { return step_; }
   /// Files a neighbour's sample under its link; repeated or out-of-order steps are counted and
   /// dropped, samples from agents that are not neighbours are ignored (returns false).
   bool receive(const OutputSample& sample);
@@ -113,6 +115,7 @@ class AgentNode {
   std::vector<LinkReport> reports_;
   std::vector<NeighbourOutput> inputs_;
   TrajectorySample desired_;  ///< Xd at the step begun last
+  long step_ = -1;
 };
 
 /// Capacity of each link's sample history: enough for any agent's lead over another (bounded by

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tasksync/runtime/reject_counts.hpp"
 #include "tasksync/runtime/scenario.hpp"
 
 namespace tasksync {
@@ -21,8 +22,10 @@ struct AgentSample {
 
 /// Sample counts of one directed link.
 struct LinkCounts {
-  long sent = 0, received = 0, lost = 0, late_dropped = 0, duplicates = 0, invalid = 0;
+  long sent = 0, received = 0, lost = 0, late_dropped = 0, duplicates = 0;
   long reordered = 0;  ///< released after a sample sent later than it
+  /// Dropped by input validation before use, by reason (summary.json: `invalid` is the total).
+  RejectCounts<SampleReject> invalid;
 };
 
 /// What the receiver measured on one directed link over the run.

@@ -1,0 +1,171 @@
+#include "tasksync/distributed/input_validator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace tasksync::wire {
+namespace {
+
+double monotonic_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// " (and N more since the last such message)", or "" when none went unlogged.
+std::string unlogged_note(long unlogged) {
+  return unlogged > 0 ? " (and " + std::to_string(unlogged) + " more since the last such message)" : "";
+}
+
+bool printable(const std::string& text) {
+  return std::all_of(text.begin(), text.end(), [](char c) { return c >= 0x20 && c <= 0x7e; });
+}
+
+/// Slack on send time = step * dt: both sides compute k * dt alike, this only absorbs a sender
+/// that rounds differently [s].
+double time_tolerance(double dt) { return 1e-6 * dt; }
+
+}  // namespace
+
+std::size_t output_size_cap(int task_dim) { return max_output_bytes(task_dim) + 64; }
+
+OutputValidator::OutputValidator(const Scenario& scenario, const AgentNode& node, std::FILE* log)
+    : scenario_(scenario),
+      name_("agent " + std::to_string(node.id())),
+      log_file_(log),
+      size_cap_(output_size_cap(scenario.trajectory.dim())),
+      task_dim_(scenario.trajectory.dim()),
+      max_lead_(static_cast<long>(history_capacity(scenario))) {
+  for (std::size_t slot = 0; slot < node.incoming_links().size(); ++slot) {
+    links_.emplace_back();
+    links_.back().sender = static_cast<std::uint32_t>(node.sender_id(static_cast<int>(slot)));
+  }
+}
+
+OutputVerdict OutputValidator::check(std::uint32_t key, std::span<const std::uint8_t> bytes, long receiver_step,
+                                     OutputSample& out, std::int64_t& wall_send_ns) {
+  // The envelope key names the link, so even a message that does not parse is counted on it.
+  int slot = -1;
+  for (std::size_t s = 0; s < links_.size(); ++s) {
+    if (links_[s].sender == key) slot = static_cast<int>(s);
+  }
+  if (slot < 0) {
+    return drop(-1, agent_index(scenario_, key) < 0 ? SampleReject::kUnknownSender : SampleReject::kNotNeighbour, key,
+                bytes.size());
+  }
+  if (bytes.size() > size_cap_) return drop(slot, SampleReject::kOversized, key, bytes.size());
+  if (!message_.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    return drop(slot, SampleReject::kMalformed, key, bytes.size());
+  }
+  Link& link = links_[slot];
+  if (const auto reason = check_fields(link, key, receiver_step)) return drop(slot, *reason, key, bytes.size());
+
+  out.sender = static_cast<int>(key);
+  out.step = static_cast<long>(message_.step());
+  out.send_time = message_.send_time();
+  out.r.resize(task_dim_);
+  out.x.resize(task_dim_);
+  for (int i = 0; i < task_dim_; ++i) {
+    out.r[i] = message_.r(i);
+    out.x[i] = message_.x(i);
+  }
+  wall_send_ns = message_.wall_send_ns();
+  link.last_step = out.step;
+  link.last_send_time = out.send_time;
+  return {slot, std::nullopt};
+}
+
+std::optional<SampleReject> OutputValidator::check_fields(const Link& link, std::uint32_t key,
+                                                          long receiver_step) const {
+  const AgentOutput& m = message_;
+  if (m.sender() != key) return SampleReject::kSenderMismatch;
+  if (m.r_size() != task_dim_ || m.x_size() != task_dim_) return SampleReject::kWrongDimension;
+  if (!std::isfinite(m.send_time())) return SampleReject::kNonFinite;
+  const double bound = scenario_.wire_max_abs_value;
+  for (const auto* field : {&m.r(), &m.x()}) {
+    for (const double v : *field) {
+      if (!std::isfinite(v)) return SampleReject::kNonFinite;
+      if (std::abs(v) > bound) return SampleReject::kOutOfBound;
+    }
+  }
+  // Latencies are measured as now - wall_send_ns: a positive stamp keeps that from overflowing.
+  if (m.wall_send_ns() <= 0) return SampleReject::kBadWallStamp;
+  // A neighbour is never further ahead than the node's history holds (history_capacity); a step
+  // beyond that would otherwise make every later, genuine sample of the link look stale.
+  const long reach = std::min(scenario_.steps(), std::max(receiver_step, 0L) + max_lead_);
+  if (m.step() > static_cast<std::uint64_t>(reach)) return SampleReject::kStepOutOfRange;
+  const long step = static_cast<long>(m.step());
+  if (step <= link.last_step) return SampleReject::kStaleStep;
+  if (!(m.send_time() > link.last_send_time)) return SampleReject::kStaleSendTime;
+  if (std::abs(m.send_time() - step * scenario_.dt) > time_tolerance(scenario_.dt)) return SampleReject::kTimeMismatch;
+  return std::nullopt;
+}
+
+OutputVerdict OutputValidator::drop(int slot, SampleReject reason, std::uint32_t key, std::size_t size) {
+  (slot < 0 ? unattributed_ : links_[slot].rejected).add(reason);
+  const long unlogged = log_file_ ? log_.admit(reason, monotonic_seconds()) : -1;
+  if (unlogged >= 0) {
+    std::fprintf(log_file_, "%s: dropped an output keyed %u (%zu bytes): %s: %s%s\n", name_.c_str(), key, size,
+                 to_string(reason), describe(reason), unlogged_note(unlogged).c_str());
+  }
+  return {slot, reason};
+}
+
+ControlValidator::ControlValidator(const Scenario& scenario, std::string run_id, bool realtime, std::string log_name,
+                                   std::FILE* log)
+    : scenario_(scenario), run_id_(std::move(run_id)), realtime_(realtime), name_(std::move(log_name)), log_file_(log) {}
+
+bool ControlValidator::check(std::uint32_t key, std::span<const std::uint8_t> bytes, RunControl& message) {
+  std::optional<ControlReject> reason;
+  if (bytes.size() > kControlSizeCap) {
+    reason = ControlReject::kOversized;
+  } else if (!message.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    reason = ControlReject::kMalformed;
+  } else {
+    reason = check_fields(key, message);
+  }
+  if (!reason) return true;
+  rejected_.add(*reason);
+  const long unlogged = log_file_ ? log_.admit(*reason, monotonic_seconds()) : -1;
+  if (unlogged >= 0) {
+    std::fprintf(log_file_, "%s: dropped a control message keyed %u (%zu bytes): %s: %s%s\n", name_.c_str(), key,
+                 bytes.size(), to_string(*reason), describe(*reason), unlogged_note(unlogged).c_str());
+  }
+  return false;
+}
+
+std::optional<ControlReject> ControlValidator::check_fields(std::uint32_t key, const RunControl& m) const {
+  const RunControl::Kind kind = m.kind();
+  const bool from_agent = kind == RunControl::READY || kind == RunControl::CLOCK_REPLY;
+  const bool from_coordinator =
+      kind == RunControl::START || kind == RunControl::STOP || kind == RunControl::CLOCK_PROBE;
+  if (!from_agent && !from_coordinator) return ControlReject::kUnknownKind;
+  if (m.run_id() != run_id_) return ControlReject::kWrongRun;
+  if (from_agent) {
+    if (key == 0) return ControlReject::kWrongSender;
+    if (agent_index(scenario_, key) < 0) return ControlReject::kUnknownSender;
+    if (m.agent() != key) return ControlReject::kSenderMismatch;
+  } else if (key != 0) {
+    return ControlReject::kWrongSender;
+  }
+  bool fields_ok = true;
+  switch (kind) {
+    case RunControl::READY: fields_ok = m.start_wall_ns() == 0 && m.reason().empty(); break;
+    // The stamps are CLOCK_REALTIME, so positive; that also keeps their differences from overflowing.
+    case RunControl::CLOCK_REPLY:
+      fields_ok = m.probe_t1_ns() > 0 && m.probe_t2_ns() > 0 && m.probe_t3_ns() > 0;
+      break;
+    case RunControl::CLOCK_PROBE: fields_ok = agent_index(scenario_, m.agent()) >= 0 && m.probe_t1_ns() > 0; break;
+    // The real-time clock starts at start_wall_ns; the virtual clock does not read it.
+    case RunControl::START:
+      fields_ok = m.agent() == 0 && m.start_wall_ns() >= 0 && (!realtime_ || m.start_wall_ns() > 0);
+      break;
+    // The reason ends up in the agents' logs and reports.
+    case RunControl::STOP: fields_ok = m.agent() == 0 && m.start_wall_ns() == 0 && printable(m.reason()); break;
+    default: break;
+  }
+  if (!fields_ok) return ControlReject::kBadField;
+  return std::nullopt;
+}
+
+}  // namespace tasksync::wire

@@ -1,0 +1,75 @@
+#include "tasksync/runtime/reject_counts.hpp"
+
+namespace tasksync {
+
+const char* to_string(SampleReject reason) {
+  switch (reason) {
+    case SampleReject::kUnknownSender: return "unknown_sender";
+    case SampleReject::kNotNeighbour: return "not_neighbour";
+    case SampleReject::kOversized: return "oversized";
+    case SampleReject::kMalformed: return "malformed";
+    case SampleReject::kSenderMismatch: return "sender_mismatch";
+    case SampleReject::kWrongDimension: return "wrong_dimension";
+    case SampleReject::kNonFinite: return "non_finite";
+    case SampleReject::kOutOfBound: return "out_of_bound";
+    case SampleReject::kBadWallStamp: return "bad_wall_stamp";
+    case SampleReject::kStepOutOfRange: return "step_out_of_range";
+    case SampleReject::kStaleStep: return "stale_step";
+    case SampleReject::kStaleSendTime: return "stale_send_time";
+    case SampleReject::kTimeMismatch: return "time_mismatch";
+    case SampleReject::kCount: break;
+  }
+  return "?";
+}
+
+const char* to_string(ControlReject reason) {
+  switch (reason) {
+    case ControlReject::kOversized: return "oversized";
+    case ControlReject::kMalformed: return "malformed";
+    case ControlReject::kUnknownKind: return "unknown_kind";
+    case ControlReject::kWrongRun: return "wrong_run";
+    case ControlReject::kWrongSender: return "wrong_sender";
+    case ControlReject::kUnknownSender: return "unknown_sender";
+    case ControlReject::kSenderMismatch: return "sender_mismatch";
+    case ControlReject::kBadField: return "bad_field";
+    case ControlReject::kCount: break;
+  }
+  return "?";
+}
+
+const char* describe(SampleReject reason) {
+  switch (reason) {
+    case SampleReject::kUnknownSender: return "the key is no agent of the scenario";
+    case SampleReject::kNotNeighbour: return "the sender has no link to this agent";
+    case SampleReject::kOversized: return "larger than the size cap, not parsed";
+    case SampleReject::kMalformed: return "does not parse";
+    case SampleReject::kSenderMismatch: return "the payload names another sender than the key";
+    case SampleReject::kWrongDimension: return "r or X is not of the task dimension";
+    case SampleReject::kNonFinite: return "NaN or Inf in the send time, r or X";
+    case SampleReject::kOutOfBound: return "a component of r or X exceeds wire.max_abs_value";
+    case SampleReject::kBadWallStamp: return "the wall stamp is not a positive CLOCK_REALTIME time";
+    case SampleReject::kStepOutOfRange: return "step past the run's end or too far ahead of this agent";
+    case SampleReject::kStaleStep: return "step not after the last accepted one";
+    case SampleReject::kStaleSendTime: return "send time not after the last accepted one";
+    case SampleReject::kTimeMismatch: return "send time is not step * dt";
+    case SampleReject::kCount: break;
+  }
+  return "?";
+}
+
+const char* describe(ControlReject reason) {
+  switch (reason) {
+    case ControlReject::kOversized: return "larger than the size cap, not parsed";
+    case ControlReject::kMalformed: return "does not parse";
+    case ControlReject::kUnknownKind: return "no kind of the run protocol";
+    case ControlReject::kWrongRun: return "for another run id";
+    case ControlReject::kWrongSender: return "a coordinator's kind not keyed 0, or an agent's keyed 0";
+    case ControlReject::kUnknownSender: return "the key is no agent of the scenario";
+    case ControlReject::kSenderMismatch: return "names another agent than its key";
+    case ControlReject::kBadField: return "a field out of range for its kind";
+    case ControlReject::kCount: break;
+  }
+  return "?";
+}
+
+}  // namespace tasksync

@@ -1,0 +1,407 @@
+// Input validation of received outputs and run-control messages: every rejection reason from
+// real encoded bytes, the counts per link, the rate-limited log, and that valid samples still
+// reach the node.
+
+#include "tasksync/distributed/input_validator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+#include "eigen_compare.hpp"
+#include "runtime/run_helpers.hpp"
+
+namespace tasksync {
+namespace {
+
+constexpr std::int64_t kWall = 1'700'000'000'000'000'000;  // a CLOCK_REALTIME stamp [ns]
+
+std::vector<std::uint8_t> bytes_of(const google::protobuf::MessageLite& message) {
+  const std::string s = message.SerializeAsString();
+  return {s.begin(), s.end()};
+}
+
+/// Agent 1 of the paper's ring receives from agents 2 and 4; agent 3 is no neighbour of it.
+class OutputValidation : public ::testing::Test {
+ protected:
+  explicit OutputValidation(std::vector<std::string> overrides = {})
+      : scenario_(load_scenario(test::scenario_path("paper-sim-delay25.yaml"), overrides)),
+        node_(scenario_, 0),
+        validator_(scenario_, node_, nullptr) {}  // the log has its own test
+
+  /// A valid output of `sender` at `step`, as a message to alter before encoding.
+  wire::AgentOutput output(std::uint32_t sender, long step) const {
+    wire::AgentOutput m;
+    m.set_sender(sender);
+    m.set_step(static_cast<std::uint64_t>(step));
+    m.set_send_time(step * scenario_.dt);
+    m.set_wall_send_ns(kWall);
+    for (double v : {0.5, -1.5}) m.add_r(v);
+    for (double v : {1.2, 0.9}) m.add_x(v);
+    return m;
+  }
+
+  wire::OutputVerdict check(std::uint32_t key, const std::vector<std::uint8_t>& bytes, long receiver_step = 0) {
+    std::int64_t wall = 0;
+    return validator_.check(key, bytes, receiver_step, sample_, wall);
+  }
+  /// The reason `bytes` keyed `key` is dropped for, or "accepted".
+  std::string verdict(std::uint32_t key, const std::vector<std::uint8_t>& bytes, long receiver_step = 0) {
+    const wire::OutputVerdict v = check(key, bytes, receiver_step);
+    return v.accepted() ? "accepted" : to_string(*v.reject);
+  }
+
+  Scenario scenario_;
+  AgentNode node_;
+  wire::OutputValidator validator_;
+  OutputSample sample_;
+};
+
+TEST_F(OutputValidation, AcceptsValidSamplesOnTheirLinkAndTheyReachTheNode) {
+  // Encoded as the agents encode them.
+  OutputSample s;
+  s.sender = 2;
+  s.step = 0;
+  s.send_time = 0.0;
+  s.r = Eigen::Vector2d(0.5, -1.5);
+  s.x = Eigen::Vector2d(1.2, 0.9);
+  wire::Codec codec;
+  const auto encoded = wire::encode_output(s, kWall, codec);
+  std::int64_t wall = 0;
+  const wire::OutputVerdict v =
+      validator_.check(2, std::vector<std::uint8_t>(encoded.begin(), encoded.end()), 0, sample_, wall);
+  ASSERT_TRUE(v.accepted());
+  EXPECT_EQ(node_.sender_id(v.slot), 2);
+  EXPECT_EQ(sample_.sender, 2);
+  EXPECT_EQ(sample_.step, 0);
+  EXPECT_EQ(wall, kWall);
+  EXPECT_TRUE(test::matrices_near(sample_.r, s.r, 0.0));
+  EXPECT_TRUE(test::matrices_near(sample_.x, s.x, 0.0));
+  EXPECT_TRUE(node_.receive(sample_));
+
+  for (long k = 1; k <= 3; ++k) {
+    for (std::uint32_t sender : {2u, 4u}) {
+      ASSERT_EQ(verdict(sender, bytes_of(output(sender, k)), k), "accepted") << sender << " step " << k;
+      EXPECT_TRUE(node_.receive(sample_));
+    }
+  }
+  EXPECT_EQ(node_.link_reports()[0].counts.received + node_.link_reports()[1].counts.received, 7);
+  EXPECT_TRUE(node_.has_received_through(3));
+  EXPECT_EQ(validator_.rejected(0).total() + validator_.rejected(1).total(), 0);
+}
+
+TEST_F(OutputValidation, RejectsUnknownSendersAndNonNeighboursWithoutALink) {
+  EXPECT_EQ(verdict(9, bytes_of(output(9, 0))), "unknown_sender");
+  EXPECT_EQ(verdict(0, bytes_of(output(0, 0))), "unknown_sender");  // the coordinator sends no outputs
+  EXPECT_EQ(verdict(3, bytes_of(output(3, 0))), "not_neighbour");   // an agent, but 3 -> 1 is no link
+  EXPECT_EQ(check(3, bytes_of(output(3, 0))).slot, -1);
+  EXPECT_EQ(validator_.rejected_unattributed()[SampleReject::kUnknownSender], 2);
+  EXPECT_EQ(validator_.rejected_unattributed()[SampleReject::kNotNeighbour], 2);
+  EXPECT_EQ(validator_.rejected(0).total() + validator_.rejected(1).total(), 0);
+}
+
+TEST_F(OutputValidation, CapsTheSizeBeforeParsing) {
+  // The longest encoding of every field fits the cap with room to spare.
+  wire::AgentOutput longest = output(2, 0);
+  longest.set_sender(std::numeric_limits<std::uint32_t>::max());
+  longest.set_step(std::numeric_limits<std::uint64_t>::max());
+  longest.set_send_time(1.0);  // 0.0 is the default, which proto3 does not encode
+  longest.set_wall_send_ns(-1);
+  EXPECT_EQ(bytes_of(longest).size(), wire::max_output_bytes(2));
+  EXPECT_EQ(validator_.size_cap(), wire::max_output_bytes(2) + 64);
+
+  wire::AgentOutput big = output(2, 0);
+  for (int i = 0; i < 200; ++i) big.add_r(0.0);  // would parse (and fail the dimension)
+  EXPECT_EQ(verdict(2, bytes_of(big)), "oversized");
+  std::vector<std::uint8_t> padded = bytes_of(output(2, 0));
+  padded.resize(validator_.size_cap() + 1, 0);
+  EXPECT_EQ(verdict(2, padded), "oversized");
+  padded.resize(validator_.size_cap());  // at the cap it is parsed: zero bytes are no valid tag
+  EXPECT_EQ(verdict(2, padded), "malformed");
+}
+
+TEST_F(OutputValidation, RejectsGarbageAndTruncations) {
+  EXPECT_EQ(verdict(2, {0xff, 0xff, 0xff, 0xff, 0x0f}), "malformed");
+  std::vector<std::uint8_t> truncated = bytes_of(output(2, 0));
+  truncated.resize(truncated.size() - 3);
+  EXPECT_EQ(verdict(2, truncated), "malformed");
+  EXPECT_EQ(verdict(2, {}), "sender_mismatch");  // empty parses, as all defaults: sender 0
+  EXPECT_EQ(validator_.rejected(0)[SampleReject::kMalformed], 2);
+}
+
+TEST_F(OutputValidation, RejectsASenderOtherThanTheKey) {
+  EXPECT_EQ(verdict(2, bytes_of(output(4, 0))), "sender_mismatch");
+  EXPECT_EQ(verdict(4, bytes_of(output(3, 0))), "sender_mismatch");
+}
+
+TEST_F(OutputValidation, RejectsTheWrongDimension) {
+  wire::AgentOutput m = output(2, 0);
+  m.add_r(0.0);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "wrong_dimension");
+  m = output(2, 0);
+  m.mutable_x()->RemoveLast();
+  EXPECT_EQ(verdict(2, bytes_of(m)), "wrong_dimension");
+}
+
+TEST_F(OutputValidation, RejectsNonFiniteValues) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  wire::AgentOutput m = output(2, 0);
+  m.set_r(1, nan);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "non_finite");
+  m = output(2, 0);
+  m.set_x(0, -inf);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "non_finite");
+  m = output(2, 0);
+  m.set_send_time(inf);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "non_finite");
+  m.set_send_time(nan);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "non_finite");
+  EXPECT_EQ(validator_.rejected(0)[SampleReject::kNonFinite], 4);
+}
+
+TEST_F(OutputValidation, RejectsValuesBeyondTheDefaultBound) {
+  ASSERT_EQ(scenario_.wire_max_abs_value, 1e3);
+  wire::AgentOutput m = output(2, 0);
+  m.set_r(0, 1e3);  // the bound itself is allowed
+  EXPECT_EQ(verdict(2, bytes_of(m)), "accepted");
+  m = output(2, 1);
+  m.set_x(1, -1e3 - 1e-9);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "out_of_bound");
+}
+
+class OutputValidationTightBound : public OutputValidation {
+ protected:
+  OutputValidationTightBound() : OutputValidation({"wire.max_abs_value=2.0"}) {}
+};
+
+TEST_F(OutputValidationTightBound, TheBoundComesFromTheScenario) {
+  EXPECT_EQ(scenario_.wire_max_abs_value, 2.0);
+  wire::AgentOutput m = output(2, 0);
+  m.set_r(0, 2.5);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "out_of_bound");
+  m.set_r(0, -2.0);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "accepted");
+}
+
+TEST_F(OutputValidation, RejectsWallStampsThatAreNoRealtimeClock) {
+  wire::AgentOutput m = output(2, 0);
+  m.set_wall_send_ns(0);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "bad_wall_stamp");
+  m.set_wall_send_ns(std::numeric_limits<std::int64_t>::min());  // now - stamp would overflow
+  EXPECT_EQ(verdict(2, bytes_of(m)), "bad_wall_stamp");
+}
+
+TEST_F(OutputValidation, RejectsStepsPastTheRunOrOutOfReach) {
+  const long lead = static_cast<long>(history_capacity(scenario_));
+  EXPECT_EQ(verdict(2, bytes_of(output(2, lead + 1)), 0), "step_out_of_range");
+  EXPECT_EQ(verdict(2, bytes_of(output(2, lead + 1)), 1), "accepted");
+  EXPECT_EQ(verdict(2, bytes_of(output(2, scenario_.steps() + 1)), scenario_.steps()), "step_out_of_range");
+  wire::AgentOutput m = output(2, 0);
+  m.set_step(std::numeric_limits<std::uint64_t>::max());
+  EXPECT_EQ(verdict(2, bytes_of(m), scenario_.steps()), "step_out_of_range");
+  // A far-future step was not accepted, so the genuine next sample still is.
+  EXPECT_EQ(verdict(2, bytes_of(output(2, lead + 2)), 2), "accepted");
+}
+
+TEST_F(OutputValidation, RejectsReplayedAndOldSteps) {
+  ASSERT_EQ(verdict(2, bytes_of(output(2, 5)), 5), "accepted");
+  EXPECT_EQ(verdict(2, bytes_of(output(2, 5)), 5), "stale_step");  // replayed
+  EXPECT_EQ(verdict(2, bytes_of(output(2, 3)), 5), "stale_step");  // older
+  EXPECT_EQ(verdict(4, bytes_of(output(4, 3)), 5), "accepted");    // freshness is per link
+  EXPECT_EQ(verdict(2, bytes_of(output(2, 6)), 6), "accepted");
+  EXPECT_EQ(validator_.rejected(0)[SampleReject::kStaleStep], 2);
+}
+
+TEST_F(OutputValidation, RejectsOldSendTimesAndTimesThatAreNotTheStep) {
+  ASSERT_EQ(verdict(2, bytes_of(output(2, 5)), 5), "accepted");
+  wire::AgentOutput m = output(2, 6);
+  m.set_send_time(4 * scenario_.dt);  // newer step, older send time
+  EXPECT_EQ(verdict(2, bytes_of(m), 6), "stale_send_time");
+  m.set_send_time(5 * scenario_.dt);
+  EXPECT_EQ(verdict(2, bytes_of(m), 6), "stale_send_time");
+  m.set_send_time(6.5 * scenario_.dt);  // newer, but not t_6
+  EXPECT_EQ(verdict(2, bytes_of(m), 6), "time_mismatch");
+  m = output(4, 0);
+  m.set_send_time(-1.0);
+  EXPECT_EQ(verdict(4, bytes_of(m)), "time_mismatch");
+}
+
+TEST_F(OutputValidation, CountsEveryDropOnItsLinkByReason) {
+  std::uint64_t messages = 0;
+  auto send = [&](std::uint32_t key, const std::vector<std::uint8_t>& bytes, long k) {
+    ++messages;
+    return check(key, bytes, k).accepted();
+  };
+  long accepted = 0;
+  for (long k = 0; k < 50; ++k) {
+    accepted += send(2, bytes_of(output(2, k)), k);
+    send(2, bytes_of(output(2, k)), k);         // a duplicate of each
+    send(2, {0x0a, 0x80}, k);                   // garbage
+    send(3, bytes_of(output(3, k)), k);         // not a neighbour
+    accepted += send(4, bytes_of(output(4, k)), k);
+  }
+  EXPECT_EQ(accepted, 100);
+  const RejectCounts<SampleReject>& on_2 = validator_.rejected(0);
+  EXPECT_EQ(on_2[SampleReject::kStaleStep], 50);
+  EXPECT_EQ(on_2[SampleReject::kMalformed], 50);
+  EXPECT_EQ(on_2.total(), 100);
+  EXPECT_EQ(validator_.rejected(1).total(), 0);
+  EXPECT_EQ(validator_.rejected_unattributed()[SampleReject::kNotNeighbour], 50);
+  EXPECT_EQ(accepted + on_2.total() + validator_.rejected_unattributed().total(), static_cast<long>(messages));
+}
+
+TEST_F(OutputValidation, LogsTheFirstDropOfEachReasonThenAtALimitedRate) {
+  char* text = nullptr;
+  std::size_t size = 0;
+  std::FILE* log = open_memstream(&text, &size);
+  ASSERT_NE(log, nullptr);
+  wire::OutputValidator validator(scenario_, node_, log);
+  std::int64_t wall = 0;
+  for (int i = 0; i < 100; ++i) {
+    validator.check(2, std::vector<std::uint8_t>{0xff, 0xff, 0xff, 0xff, 0x0f}, 0, sample_, wall);
+    validator.check(9, bytes_of(output(9, 0)), 0, sample_, wall);
+  }
+  std::fclose(log);
+  const std::string logged(text, size);
+  std::free(text);
+  EXPECT_EQ(logged.find("agent 1: dropped an output keyed 2 (5 bytes): malformed: does not parse\n"), 0u) << logged;
+  EXPECT_NE(logged.find("agent 1: dropped an output keyed 9 (48 bytes): unknown_sender:"), std::string::npos) << logged;
+  // At most one line per reason per second: however slowly this loop ran, far fewer than 200.
+  const auto lines = std::count(logged.begin(), logged.end(), '\n');
+  EXPECT_GE(lines, 2);
+  EXPECT_LT(lines, 20) << logged;
+  EXPECT_EQ(validator.rejected(0)[SampleReject::kMalformed], 100);  // every one counted
+  EXPECT_EQ(validator.rejected_unattributed()[SampleReject::kUnknownSender], 100);
+}
+
+TEST(RejectCounts, RoundTripThroughAReport) {
+  RejectCounts<SampleReject> counts;
+  counts.add(SampleReject::kStaleStep, 3);
+  counts.add(SampleReject::kOversized);
+  wire::LinkStats stats;
+  wire::put_counts(counts, *stats.mutable_invalid_by_reason());
+  EXPECT_EQ(stats.invalid_by_reason().size(), RejectCounts<SampleReject>::kReasons);
+  (*stats.mutable_invalid_by_reason())["from_a_newer_version"] = 7;  // ignored
+  RejectCounts<SampleReject> back;
+  back.add_named(stats.invalid_by_reason());
+  EXPECT_EQ(back[SampleReject::kStaleStep], 3);
+  EXPECT_EQ(back[SampleReject::kOversized], 1);
+  EXPECT_EQ(back.total(), 4);
+  const nlohmann::json json = back.to_json();
+  EXPECT_EQ(json.size(), RejectCounts<SampleReject>::kReasons);
+  EXPECT_EQ(json["stale_step"], 3);
+  EXPECT_EQ(json["time_mismatch"], 0);
+}
+
+TEST(RejectLog, LogsTheFirstOfEachReasonThenAtMostOncePerInterval) {
+  RejectLog<SampleReject> log(1.0);
+  EXPECT_EQ(log.admit(SampleReject::kMalformed, 10.0), 0);  // the first one
+  EXPECT_EQ(log.admit(SampleReject::kMalformed, 10.1), -1);
+  EXPECT_EQ(log.admit(SampleReject::kMalformed, 10.9), -1);
+  EXPECT_EQ(log.admit(SampleReject::kStaleStep, 10.9), 0);  // reasons are limited apart
+  EXPECT_EQ(log.admit(SampleReject::kMalformed, 11.0), 2);  // a second later, with the unlogged
+  EXPECT_EQ(log.admit(SampleReject::kMalformed, 11.5), -1);
+  EXPECT_EQ(log.admit(SampleReject::kMalformed, 20.0), 1);
+  EXPECT_EQ(log.admit(SampleReject::kMalformed, 30.0), 0);
+}
+
+/// Run control as agent 1 and the coordinator see it, run id "r1".
+class ControlValidation : public ::testing::Test {
+ protected:
+  ControlValidation() : scenario_(load_scenario(test::scenario_path("paper-sim-delay25.yaml"))) {}
+
+  static wire::RunControl message(wire::RunControl::Kind kind, std::uint32_t agent = 0) {
+    wire::RunControl m;
+    m.set_kind(kind);
+    m.set_agent(agent);
+    m.set_run_id("r1");
+    return m;
+  }
+  std::string verdict(std::uint32_t key, const std::vector<std::uint8_t>& bytes, bool realtime = false) {
+    wire::ControlValidator validator(scenario_, "r1", realtime, "test", nullptr);
+    wire::RunControl out;
+    if (validator.check(key, bytes, out)) return "accepted";
+    for (std::size_t i = 0; i < RejectCounts<ControlReject>::kReasons; ++i) {
+      if (validator.rejected()[static_cast<ControlReject>(i)] == 1) return to_string(static_cast<ControlReject>(i));
+    }
+    return "dropped without a reason";
+  }
+
+  Scenario scenario_;
+};
+
+TEST_F(ControlValidation, AcceptsTheRunProtocol) {
+  EXPECT_EQ(verdict(2, bytes_of(message(wire::RunControl::READY, 2))), "accepted");
+  wire::RunControl start = message(wire::RunControl::START);
+  EXPECT_EQ(verdict(0, bytes_of(start)), "accepted");  // virtual clock: no start time
+  start.set_start_wall_ns(kWall);
+  EXPECT_EQ(verdict(0, bytes_of(start), true), "accepted");
+  wire::RunControl stop = message(wire::RunControl::STOP);
+  stop.set_reason("ok");
+  EXPECT_EQ(verdict(0, bytes_of(stop)), "accepted");
+  wire::RunControl probe = message(wire::RunControl::CLOCK_PROBE, 3);
+  probe.set_probe_seq(1);
+  probe.set_probe_t1_ns(kWall);
+  EXPECT_EQ(verdict(0, bytes_of(probe)), "accepted");
+  wire::RunControl reply = message(wire::RunControl::CLOCK_REPLY, 3);
+  reply.set_probe_t1_ns(kWall);
+  reply.set_probe_t2_ns(kWall + 10);
+  reply.set_probe_t3_ns(kWall + 20);
+  EXPECT_EQ(verdict(3, bytes_of(reply)), "accepted");
+}
+
+TEST_F(ControlValidation, RejectsOversizedAndMalformedMessages) {
+  wire::RunControl stop = message(wire::RunControl::STOP);
+  stop.set_reason(std::string(wire::kControlSizeCap, 'x'));
+  EXPECT_EQ(verdict(0, bytes_of(stop)), "oversized");
+  EXPECT_EQ(verdict(0, {0x08}), "malformed");  // a tag without its value
+  EXPECT_EQ(verdict(0, {0xff, 0xff, 0xff}), "malformed");
+}
+
+TEST_F(ControlValidation, RejectsUnknownKindsAndOtherRuns) {
+  EXPECT_EQ(verdict(0, {}), "unknown_kind");  // KIND_UNSPECIFIED
+  // kind 42, run id "r1": proto3 keeps unknown enum values
+  EXPECT_EQ(verdict(0, {0x08, 42, 0x1a, 2, 'r', '1'}), "unknown_kind");
+  wire::RunControl m = message(wire::RunControl::STOP);
+  m.set_run_id("another-run");
+  EXPECT_EQ(verdict(0, bytes_of(m)), "wrong_run");
+  m.set_run_id("\xff\xfe");  // not UTF-8: a bytes field, so no Protobuf log line, just another run
+  EXPECT_EQ(verdict(0, bytes_of(m)), "wrong_run");
+}
+
+TEST_F(ControlValidation, RejectsWrongSenders) {
+  EXPECT_EQ(verdict(3, bytes_of(message(wire::RunControl::START))), "wrong_sender");  // an agent starting
+  EXPECT_EQ(verdict(2, bytes_of(message(wire::RunControl::STOP))), "wrong_sender");
+  EXPECT_EQ(verdict(0, bytes_of(message(wire::RunControl::READY, 0))), "wrong_sender");
+  EXPECT_EQ(verdict(9, bytes_of(message(wire::RunControl::READY, 9))), "unknown_sender");
+  EXPECT_EQ(verdict(2, bytes_of(message(wire::RunControl::READY, 3))), "sender_mismatch");
+}
+
+TEST_F(ControlValidation, RejectsBadFields) {
+  EXPECT_EQ(verdict(0, bytes_of(message(wire::RunControl::START)), true), "bad_field");  // no t = 0
+  wire::RunControl m = message(wire::RunControl::START);
+  m.set_start_wall_ns(-5);
+  EXPECT_EQ(verdict(0, bytes_of(m)), "bad_field");
+  EXPECT_EQ(verdict(0, bytes_of(message(wire::RunControl::STOP, 2))), "bad_field");
+  m = message(wire::RunControl::STOP);
+  m.set_reason("ok\x1b[2J");  // a terminal escape, for the agents' logs
+  EXPECT_EQ(verdict(0, bytes_of(m)), "bad_field");
+  m = message(wire::RunControl::READY, 2);
+  m.set_start_wall_ns(kWall);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "bad_field");
+  m = message(wire::RunControl::CLOCK_PROBE, 9);  // to no agent
+  m.set_probe_t1_ns(kWall);
+  EXPECT_EQ(verdict(0, bytes_of(m)), "bad_field");
+  m = message(wire::RunControl::CLOCK_REPLY, 2);
+  m.set_probe_t1_ns(kWall);
+  m.set_probe_t2_ns(std::numeric_limits<std::int64_t>::min());  // t2 - t1 would overflow
+  m.set_probe_t3_ns(kWall);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "bad_field");
+}
+
+}  // namespace
+}  // namespace tasksync

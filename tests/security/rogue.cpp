@@ -1,0 +1,150 @@
+// A rogue participant for the security tests: joins a run's DDS domain and topics, poses as agent
+// --impersonate on its output topic (valid-looking r_i samples and garbage), sends fake STOPs and
+// telemetry, and reads every channel. On SIGTERM (or after --seconds) it prints what it managed,
+// as JSON on stdout: `taken` counts what it read from others and `matched_*_max` the most other
+// participants' endpoints it matched on a channel (DDS hands a participant its own samples and
+// matches its own endpoints too; those are not counted). Exit status 3 when DDS refuses to create
+// its participant or endpoints.
+
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "tasksync/distributed/process_options.hpp"
+#include "tasksync/distributed/security.hpp"
+#include "tasksync/distributed/wire.hpp"
+#include "tasksync/transport/dds_transport.hpp"
+
+namespace {
+
+volatile sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+/// The marks of the rogue's own samples: X exactly at this point [m] on every axis (no simulated
+/// arm lands on it, yet it is in range), garbage that starts with these bytes, its STOP's reason.
+constexpr double kOwnPosition = 1.0;
+constexpr std::uint8_t kGarbageMark[] = {0xde, 0xad, 0xbe, 0xef};
+constexpr const char* kOwnReason = "rogue";
+
+bool own_sample(std::span<const std::uint8_t> bytes) {
+  if (bytes.size() >= sizeof kGarbageMark &&
+      std::equal(std::begin(kGarbageMark), std::end(kGarbageMark), bytes.begin())) {
+    return true;
+  }
+  tasksync::wire::AgentOutput output;
+  if (output.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) && output.x_size() > 0 &&
+      std::all_of(output.x().begin(), output.x().end(), [](double x) { return x == kOwnPosition; })) {
+    return true;
+  }
+  tasksync::wire::RunControl control;
+  return tasksync::wire::decode_control(bytes, control) && control.reason() == kOwnReason;
+}
+
+/// Counts the samples of others.
+struct Counter final : tasksync::transport::Sink {
+  long count = 0;
+  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override { count += own_sample(bytes) ? 0 : 1; }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tasksync_rogue: an outsider on a run's DDS topics (tests/security)"};
+  std::string run_id, security_dir, identity, ready_file;
+  std::vector<std::uint32_t> agents;
+  std::uint32_t impersonate = 1;
+  double seconds = 60;
+  std::uint32_t domain = 0;
+  app.add_option("--run-id", run_id, "the run's topic prefix")->required();
+  app.add_option("--domain", domain, "DDS domain id");
+  app.add_option("--agents", agents, "agent ids whose outputs to read")->required()->delimiter(',');
+  app.add_option("--impersonate", impersonate, "agent id to publish outputs as");
+  app.add_option("--security", security_dir, "DDS Security material (none: plain DDS)");
+  app.add_option("--identity", identity, "identity in the material, e.g. agent-1");
+  app.add_option("--ready", ready_file, "file written once the participant publishes");
+  std::vector<std::string> reads{"output", "telemetry", "control"};
+  app.add_option("--read", reads, "channels to subscribe to (default all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"output", "telemetry", "control"}));
+  app.add_option("--seconds", seconds, "stop after this long at the latest");
+  CLI11_PARSE(app, argc, argv);
+
+  signal(SIGTERM, on_signal);
+  signal(SIGINT, on_signal);
+  using tasksync::transport::Channel;
+  tasksync::transport::DdsOptions options;
+  options.run_id = run_id;
+  options.domain = domain;
+  options.write = {true, true, true};
+  for (const std::string& r : reads) {
+    const Channel c = r == "output" ? Channel::kOutput : r == "telemetry" ? Channel::kTelemetry : Channel::kControl;
+    options.read[static_cast<int>(c)] = true;
+  }
+  options.output_sender = impersonate;
+  options.output_subscriptions = agents;
+  std::unique_ptr<tasksync::transport::DdsTransport> net;
+  try {
+    if (!security_dir.empty()) options.security = tasksync::security_files(security_dir, identity);
+    net = std::make_unique<tasksync::transport::DdsTransport>(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rogue: %s\n", e.what());
+    return 3;
+  }
+
+  // Samples an agent would accept: the right sender, size and range, fresh steps, a real wall stamp.
+  tasksync::OutputSample sample;
+  sample.sender = static_cast<int>(impersonate);
+  sample.r = tasksync::VecX::Constant(2, 0.5);
+  sample.x = tasksync::VecX::Constant(2, kOwnPosition);
+  tasksync::wire::Codec codec;
+  tasksync::wire::RunControl stop;
+  stop.set_kind(tasksync::wire::RunControl::STOP);
+  stop.set_run_id(run_id);
+  stop.set_reason(kOwnReason);
+  const std::vector<std::uint8_t> stop_bytes = tasksync::wire::encode_control(stop);
+  std::mt19937 random(7);
+  std::vector<std::uint8_t> garbage(48);
+
+  Counter taken[tasksync::transport::kChannelCount];
+  long published = 0;
+  // DDS matches a participant's writer with its own reader on the same topic: not counted.
+  int own_matches[tasksync::transport::kChannelCount];
+  for (int c = 0; c < tasksync::transport::kChannelCount; ++c) own_matches[c] = options.write[c] && options.read[c];
+  own_matches[0] = options.read[0] && std::count(agents.begin(), agents.end(), impersonate) > 0;
+  int matched_readers = 0, matched_writers = 0;  ///< the most remote endpoints matched on a channel
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (long k = 0; !g_stop && std::chrono::steady_clock::now() < until; ++k) {
+    sample.step = k;
+    sample.send_time = static_cast<double>(k) * 1e-3;
+    net->publish(Channel::kOutput, impersonate, tasksync::wire::encode_output(sample, tasksync::realtime_ns(), codec));
+    for (std::uint8_t& b : garbage) b = static_cast<std::uint8_t>(random());
+    std::copy(std::begin(kGarbageMark), std::end(kGarbageMark), garbage.begin());
+    net->publish(Channel::kOutput, impersonate, garbage);
+    net->publish(Channel::kTelemetry, impersonate, garbage);
+    published += 3;
+    if (k % 50 == 0) {
+      net->publish(Channel::kControl, 0, stop_bytes);  // key 0: as the coordinator
+      ++published;
+    }
+    if (k == 0 && !ready_file.empty()) std::ofstream(ready_file) << "publishing\n";
+    for (int c = 0; c < tasksync::transport::kChannelCount; ++c) {
+      net->take(static_cast<Channel>(c), taken[c]);
+      matched_readers = std::max(matched_readers, net->matched_readers(static_cast<Channel>(c)) - own_matches[c]);
+      matched_writers = std::max(matched_writers, net->matched_writers(static_cast<Channel>(c)) - own_matches[c]);
+    }
+    net->wait(std::chrono::milliseconds(1));
+  }
+  const nlohmann::json report = {
+      {"published", published},
+      {"taken", {{"output", taken[0].count}, {"telemetry", taken[1].count}, {"control", taken[2].count}}},
+      {"matched_readers_max", matched_readers},
+      {"matched_writers_max", matched_writers}};
+  std::printf("%s\n", report.dump().c_str());
+  return 0;
+}
