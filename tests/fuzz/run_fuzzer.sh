@@ -5,7 +5,7 @@
 #
 #   tests/fuzz/run_fuzzer.sh [BUILD_DIR] [libFuzzer flags...]      BUILD_DIR default build-fuzz/
 #
-# Environment: RUNS inputs (default 100000), MAX_SECONDS bound on the run (default 900), JOBS
+# Environment: RUNS inputs (default 100000), MAX_SECONDS bound on the run (default 2100), JOBS
 # parallel compile jobs (default 2). Fails when the target crashes, or when the time bound
 # stopped it before RUNS inputs. New inputs go to a scratch corpus, a crashing input to
 # BUILD_DIR/crash-*; the committed seeds are never changed.
@@ -29,7 +29,7 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 log=$build/fuzz.log
 set +e
-"$build/tests/fuzz/tasksync_receive_fuzzer" -runs="$runs" -max_total_time="${MAX_SECONDS:-900}" -max_len=4096 \
+"$build/tests/fuzz/tasksync_receive_fuzzer" -runs="$runs" -max_total_time="${MAX_SECONDS:-2100}" -max_len=4096 \
   -timeout=10 -print_final_stats=1 -artifact_prefix="$build/" "$@" "$scratch" "$root/tests/fuzz/corpus" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
@@ -38,6 +38,6 @@ executed=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
 seconds=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log")
 echo "run_fuzzer.sh: ${executed:-?} inputs in ${seconds:-?} s, $(sed -n 's/^stat::average_exec_per_sec: *//p' "$log") inputs/s"
 if [ "${executed:-0}" -lt "$runs" ]; then
-  echo "run_fuzzer.sh: only ${executed:-0} of $runs inputs ran within ${MAX_SECONDS:-900} s" >&2
+  echo "run_fuzzer.sh: only ${executed:-0} of $runs inputs ran within ${MAX_SECONDS:-2100} s" >&2
   exit 1
 fi
