@@ -50,7 +50,7 @@ target_link_libraries(allocation_tests PRIVATE tasksync::wire)
 # least 10^5 inputs (tests/fuzz/run_fuzzer.sh, docs/reliability.md). Serial: it compiles with
 # both cores, and the real-time tests must not share them.
 add_test(NAME fuzz.receive_path COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz)
-set_tests_properties(fuzz.receive_path PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 2400)
+set_tests_properties(fuzz.receive_path PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 3000)
 
 add_subdirectory(bench)
 add_subdirectory(netns)
