@@ -7,9 +7,12 @@
 # Per run: join time (launch of `tasksync run` to the coordinator's START, i.e. every process
 # up, authenticated, matched and READY) and wall time; virtual clock (20 s scenario: exchange
 # throughput) and real-time clock (10 s: network_latency_p50/p99 of summary.json, the median
-# over the 8 links). Prints the medians. Environment: BUILD_DIR (default build/), RUNS
-# (virtual-clock runs per mode, default 5), RT_RUNS (real-time runs per mode, default 3).
-# Loopback only (tasksync's built-in config).
+# over the 8 links; it includes the wait for the receiver's next 1 kHz step). Then the message
+# latency alone: ddsperf ping-pong (64 B at 1 kHz, round trip), plain and with the same plugins
+# through a <Security> config, with a permissions document that grants the two identities
+# ddsperf's topics and partitions. Prints the medians. Environment: BUILD_DIR (default build/),
+# RUNS (virtual-clock runs per mode, default 5), RT_RUNS (real-time and ddsperf runs per mode,
+# default 3), DDSPERF_SECONDS (default 10). Loopback only.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 out=${1:-$root/runs/bench/security}
@@ -72,6 +75,57 @@ for i in $(seq "$rt_runs"); do
   done
 done
 
+# ddsperf's config: the loopback one, plus <Security> with identity $1 when given.
+ddsperf_config() {
+  local m=$out/material
+  sed -e '/<\/Domain>/d' -e '/<\/CycloneDDS>/d' "$root/deploy/cyclonedds/loopback.xml"
+  if [ -n "${1:-}" ]; then
+    cat <<XML
+    <Security>
+      <Authentication>
+        <Library path="dds_security_auth" initFunction="init_authentication" finalizeFunction="finalize_authentication"/>
+        <IdentityCA>file:$m/identity_ca.pem</IdentityCA>
+        <IdentityCertificate>file:$m/$1/cert.pem</IdentityCertificate>
+        <PrivateKey>file:$m/$1/key.pem</PrivateKey>
+      </Authentication>
+      <AccessControl>
+        <Library path="dds_security_ac" initFunction="init_access_control" finalizeFunction="finalize_access_control"/>
+        <PermissionsCA>file:$m/permissions_ca.pem</PermissionsCA>
+        <Governance>file:$m/governance.p7s</Governance>
+        <Permissions>file:$out/ddsperf-permissions.p7s</Permissions>
+      </AccessControl>
+      <Cryptographic>
+        <Library path="dds_security_crypto" initFunction="init_crypto" finalizeFunction="finalize_crypto"/>
+      </Cryptographic>
+    </Security>
+XML
+  fi
+  printf '  </Domain>\n</CycloneDDS>\n'
+}
+sed -E -e 's|<topic>[^<]*</topic>|<topic>*</topic>|g' \
+  -e 's|</topics>|</topics><partitions><partition>*</partition></partitions>|g' \
+  "$out/material/permissions.xml" >"$out/ddsperf-permissions.xml"
+openssl smime -sign -in "$out/ddsperf-permissions.xml" -text -out "$out/ddsperf-permissions.p7s" \
+  -signer "$out/material/permissions_ca.pem" -inkey "$out/material/private/permissions_ca.key"
+ddsperf_config >"$out/ddsperf-plain-ping.xml"
+cp "$out/ddsperf-plain-ping.xml" "$out/ddsperf-plain-pong.xml"
+ddsperf_config agent-1 >"$out/ddsperf-secured-ping.xml"
+ddsperf_config agent-2 >"$out/ddsperf-secured-pong.xml"
+seconds=${DDSPERF_SECONDS:-10}
+for mode in plain secured; do : >"$out/ddsperf-$mode.txt"; done
+for i in $(seq "$rt_runs"); do
+  for mode in plain secured; do
+    CYCLONEDDS_URI=file://$out/ddsperf-$mode-pong.xml ddsperf -D $((seconds + 2)) pong >/dev/null 2>&1 &
+    pong=$!
+    sleep 1
+    # Its last summary line: "... size 64 mean Xus min Xus 50% Xus 90% Xus 99% Xus max Xus cnt N".
+    CYCLONEDDS_URI=file://$out/ddsperf-$mode-ping.xml ddsperf -D "$seconds" ping 1000Hz size 64 2>&1 \
+      | grep ' size 64 mean' | tail -n 1 | sed -E 's/.* 50% ([0-9.]+)us .* 99% ([0-9.]+)us .*/\1 \2/' \
+      >>"$out/ddsperf-$mode.txt"
+    wait "$pong" || true
+  done
+done
+
 column_median() { awk -v c="$2" '{ print $c }' "$1" | median; }
 echo
 echo "== virtual clock, 20 s scenario, median of $runs runs [s]: join, wall, exchange (wall - join)"
@@ -87,4 +141,9 @@ for mode in plain secured; do
   printf '%-8s join %s  latency p50 %.3f  p99 %.3f\n' "$mode" "$(column_median "$f" 1)" \
     "$(column_median "$f" 3 | awk '{ print $1 * 1e3 }')" "$(column_median "$f" 4 | awk '{ print $1 * 1e3 }')"
 done
-echo "raw: $out/{virtual,realtime}-{plain,secured}.txt and each run's summary.json"
+echo "== ddsperf ping-pong, 64 B at 1 kHz, $seconds s, median of $rt_runs runs: round trip p50, p99 [us]"
+for mode in plain secured; do
+  f=$out/ddsperf-$mode.txt
+  printf '%-8s rtt p50 %s  p99 %s\n' "$mode" "$(column_median "$f" 1)" "$(column_median "$f" 2)"
+done
+echo "raw: $out/{virtual,realtime,ddsperf}-{plain,secured}.txt and each run's summary.json"

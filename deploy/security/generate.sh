@@ -13,14 +13,14 @@
 #   --agents N   agent ids 1..N (default 8)
 #   --ids LIST   these agent ids instead (the scenario's `agents[i].id`)
 #   --days D     validity of certificates and grants from now (default 365)
-#   --domains    DDS domain ids the governance and grants cover (default 0-230, all of them)
+#   --domains    DDS domain ids the governance and grants cover (default 0-230: all that Cyclone accepts)
 # An existing OUT_DIR is refused, so that a run never mixes two generations of material.
 set -euo pipefail
 
-usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 die() { echo "generate.sh: $*" >&2; exit 2; }
 
-[ $# -ge 1 ] || usage
+[ $# -ge 1 ] && [[ $1 != -* ]] || usage
 out=$1
 shift
 ids=$(seq -s, 1 8)
@@ -44,12 +44,13 @@ command -v openssl >/dev/null || die "needs openssl: apt-get install openssl (de
 [ ! -e "$out" ] || die "$out exists: choose a new directory"
 domain_min=${domains%-*}
 domain_max=${domains#*-}
-[ "$domain_min" -le "$domain_max" ] && [ "$domain_max" -le 232 ] || die "--domains: expected 0 <= MIN <= MAX <= 232"
+[ "$domain_min" -le "$domain_max" ] && [ "$domain_max" -le 230 ] || die "--domains: expected 0 <= MIN <= MAX <= 230"
 
 mkdir -p "$out/private"
 chmod 700 "$out/private"
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# A failed generation leaves nothing half made behind.
+trap 'status=$?; rm -rf "$work"; [ $status -eq 0 ] || rm -rf "$out"' EXIT
 
 # P-256 keys: Cyclone's auth plugin takes RSA-2048 or EC prime256v1; EC makes handshakes cheaper.
 new_key() { openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:prime256v1 -out "$1" 2>/dev/null; chmod 600 "$1"; }
@@ -114,8 +115,8 @@ EOF
 # Permissions: least privilege per role, on the topics tasksync_<run id>_{output_<id>,telemetry,
 # control} (docs/transport.md) of any run id. An agent publishes outputs under its own id only,
 # so a legitimate agent cannot pose as another; the coordinator publishes run control only.
-not_before=$(date -u +%Y-%m-%dT%H:%M:%S)
-not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
+not_before=$(date -u +%Y-%m-%dT%H:%M:%SZ)
+not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%SZ)
 grant() {  # name, publish topics, subscribe topics (space-separated)
   local pub sub t
   pub=$(for t in $2; do printf '<topic>%s</topic>' "$t"; done)

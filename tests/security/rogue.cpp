@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
   // DDS matches a participant's writer with its own reader on the same topic: not counted.
   int own_matches[tasksync::transport::kChannelCount];
   for (int c = 0; c < tasksync::transport::kChannelCount; ++c) own_matches[c] = options.write[c] && options.read[c];
-  own_matches[0] = options.read[0] && std::count(agents.begin(), agents.end(), impersonate) > 0;
+  constexpr int kOutput = static_cast<int>(Channel::kOutput);
+  own_matches[kOutput] = options.read[kOutput] && std::count(agents.begin(), agents.end(), impersonate) > 0;
   int matched_readers = 0, matched_writers = 0;  ///< the most remote endpoints matched on a channel
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   for (long k = 0; !g_stop && std::chrono::steady_clock::now() < until; ++k) {

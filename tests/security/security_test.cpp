@@ -47,9 +47,10 @@ void replace_in_file(const std::filesystem::path& file, const std::string& from,
 }
 
 /// Fresh material from deploy/security/generate.sh in dir/name (its own CAs); the path.
-std::string generate(const test::TempDir& dir, const std::string& name) {
+std::string generate(const test::TempDir& dir, const std::string& name, const std::string& options = "") {
   const std::string out = (dir.path() / name).string();
-  const std::string command = std::string(TASKSYNC_SECURITY_GENERATE) + " " + out + " --agents 4 --days 2 2>&1";
+  const std::string command =
+      std::string(TASKSYNC_SECURITY_GENERATE) + " " + out + " --agents 4 --days 2 " + options + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   char buffer[512];
@@ -263,6 +264,8 @@ TEST(Security, LegitimateAgentCannotPoseAsAnother) {
 
 // Tampered documents (signature no longer valid), a certificate from another CA and a missing key
 // stop each process, and `tasksync run` before any process starts: exit status 2, the file named.
+// What only Cyclone can judge (here: a domain the governance does not cover) stops the process
+// with Cyclone's reason and the documents' names.
 TEST(Security, BadMaterialStopsStartupNamingTheFile) {
   const test::TempDir dir;
   const std::string material = generate(dir, "material");
@@ -305,6 +308,17 @@ TEST(Security, BadMaterialStopsStartupNamingTheFile) {
   expect_refused("agent " + secured + " --id 4", (m / "agent-4" / "key.pem").string(), "cannot read it");
   expect_refused("check " + scenario_path("paper-sim-delay25.yaml") + " --set security.dir=" + material,
                  (m / "agent-3" / "cert.pem").string(), "not accepted by the identity CA");
+
+  const std::string narrow = generate(dir, "narrow", "--domains 0-5");
+  const auto outside = run_tasksync("agent " + kScenario + " --set security.dir=" + narrow + " --id 1");
+  EXPECT_EQ(outside.status, 2) << outside.output;
+  EXPECT_NE(outside.output.find("DDS Security refused identity " + narrow + "/agent-1/cert.pem: "), std::string::npos)
+      << outside.output;
+  EXPECT_NE(outside.output.find("Could not find domain " + std::string(kDomain) + " in governance"), std::string::npos)
+      << outside.output;
+  EXPECT_NE(outside.output.find("(governance " + narrow + "/governance.p7s, permissions " + narrow + "/permissions.p7s)"),
+            std::string::npos)
+      << outside.output;
 }
 
 }  // namespace

@@ -70,9 +70,10 @@ dds_qos_t* security_qos(const DdsSecurity& s) {
   return qos;
 }
 
-/// While alive, collects the errors Cyclone logs (other messages still go to stderr): when DDS
+/// While alive, holds back the errors Cyclone logs (other messages still go to stderr): when DDS
 /// Security refuses a participant, the call returns a bare error code and the log alone says
-/// why. The sink is process-wide; Cyclone's default returns at destruction.
+/// why, which then goes into the exception. The sink is process-wide; Cyclone's default
+/// returns at destruction.
 class SecurityLog {
  public:
   SecurityLog() { dds_set_log_sink(&SecurityLog::collect, this); }
@@ -82,6 +83,11 @@ class SecurityLog {
   std::string errors() {
     const std::lock_guard<std::mutex> lock(mutex_);
     return errors_;
+  }
+  /// Prints the errors held back, for when they stopped nothing.
+  void pass_on() {
+    const std::string held = errors();
+    if (!held.empty()) std::fprintf(stderr, "%s\n", held.c_str());
   }
 
  private:
@@ -188,13 +194,16 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
     if (e_->domain > 0) dds_delete(e_->domain);
     // Cyclone refuses a participant with a bare error and logs why; an endpoint, with a code.
     if (o.security && (!security_errors.empty() || dynamic_cast<const SecurityError*>(&e))) {
-      throw SecurityError(std::string(e.what()) + ": DDS Security refused identity " +
-                          o.security->identity_certificate +
-                          (topic_in_setup.empty() ? "" : " on topic " + topic_in_setup) + ": " +
-                          (security_errors.empty() ? "not granted by " + o.security->permissions : security_errors));
+      const DdsSecurity& s = *o.security;
+      throw SecurityError(std::string(e.what()) + ": DDS Security refused identity " + s.identity_certificate +
+                          (topic_in_setup.empty()
+                               ? ": " + security_errors + " (governance " + s.governance + ", permissions " +
+                                     s.permissions + ")"
+                               : " on topic " + topic_in_setup + ": not granted by " + s.permissions));
     }
     throw;
   }
+  if (security_log) security_log->pass_on();
 }
 
 DdsTransport::~DdsTransport() {
