@@ -15,7 +15,7 @@ COPY deploy/install-deps.sh /tmp/install-deps.sh
 RUN /tmp/install-deps.sh && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 # Only what the binary is built from, so edits to tests/ or docs/ keep the build layer cached.
-# deploy/cyclonedds: loopback.xml is compiled in.
+# deploy/cyclonedds: its configs are compiled in.
 COPY CMakeLists.txt ./
 COPY proto proto
 COPY plant plant

@@ -55,6 +55,7 @@ debootstrap --variant=minbase "$suite" "$rootfs" "$mirror" >"$log" 2>&1 || {
 }
 
 # This machine's apt sources replace the single entry debootstrap wrote.
+sourcelist='' sourceparts=''  # where apt reads its sources, as apt-config says
 eval "$(apt-config shell sourcelist Dir::Etc::sourcelist/f sourceparts Dir::Etc::sourceparts/d)"
 rm -f "$rootfs/etc/apt/sources.list"
 shopt -s nullglob

@@ -10,7 +10,7 @@
 # exactly as `tasksync run` does (deploy/cyclonedds/loopback.xml: lo only, no multicast, unicast
 # peer 127.0.0.1). A Docker bridge drops multicast, so Cyclone's default discovery finds nobody,
 # and each container would need the others' addresses; on one host there is nothing to gain from
-# it. For bridge or multi-host networks: docker-compose.bridge.yml on top of this file.
+# it. For bridge or multi-host networks: docker-compose.bridge.yml, in place of this file.
 #
 # Environment (all optional): TASKSYNC_IMAGE (tasksync), TASKSYNC_SCENARIO (a file of
 # deploy/scenarios, paper-sim-delay25.yaml), TASKSYNC_CLOCK (realtime | virtual),

@@ -40,6 +40,8 @@ else
 fi
 projects=()  # "compose-file|project" pairs to take down
 dockerd_pid=
+docker_rt=/sys/fs/cgroup/cpu/docker/cpu.rt_runtime_us  # the daemon's real-time budget, if we set it
+docker_rt_before=
 
 cleanup() {
   local status=$?
@@ -53,6 +55,9 @@ cleanup() {
     for _ in $(seq 60); do kill -0 "$dockerd_pid" 2>/dev/null || break; sleep 0.5; done
     kill -9 "$dockerd_pid" 2>/dev/null
     wait "$dockerd_pid" 2>/dev/null
+    # The daemon leaves its network-namespace mounts and its cgroup's real-time budget behind.
+    awk 'index($2, "/run/docker/netns/") == 1 { print $2 }' /proc/self/mounts | xargs -r umount -l
+    [ -z "$docker_rt_before" ] || echo "$docker_rt_before" >"$docker_rt" 2>/dev/null
   fi
   [ "$keep_out" = 1 ] || rm -rf "$out"
   exit "$status"
@@ -91,9 +96,12 @@ if ! docker info >/dev/null 2>&1; then
   if [ -e /sys/fs/cgroup/cpu/cpu.rt_runtime_us ]; then
     daemon_args+=(--cpu-rt-runtime=950000)
     rt_runtime=200ms
+    docker_rt_before=$(cat "$docker_rt" 2>/dev/null || echo 0)
   fi
   echo "starting dockerd ${daemon_args[*]} (log: $out/dockerd.log)"
-  dockerd "${daemon_args[@]}" >"$out/dockerd.log" 2>&1 &
+  # A session of its own: a Ctrl-C reaches the clients, and the daemon is still there to take
+  # the deployments down before it is stopped.
+  setsid dockerd "${daemon_args[@]}" >"$out/dockerd.log" 2>&1 &
   dockerd_pid=$!
   for _ in $(seq 60); do
     docker info >/dev/null 2>&1 && break
@@ -176,12 +184,14 @@ run_compose() {
     "${compose[@]}" logs --no-color >&2
     fail "$name: docker-compose up"
   fi
-  local ids
-  ids=$("${compose[@]}" ps -q)
-  timeout 300 docker wait $ids >/dev/null || fail "$name: the containers did not finish within 300 s"
+  local -a ids
+  mapfile -t ids < <("${compose[@]}" ps -q)
+  [ ${#ids[@]} -gt 0 ] || fail "$name: docker-compose ps lists no containers"
+  # --foreground: in this process group, so that a Ctrl-C ends the wait and not only this script.
+  timeout --foreground 300 docker wait "${ids[@]}" >/dev/null || fail "$name: the containers did not finish within 300 s"
   "${compose[@]}" logs --no-color >"$dir/compose.log"
   local exited
-  exited=$(docker inspect -f '{{.Name}} exited with status {{.State.ExitCode}}' $ids | sed 's|^/||')
+  exited=$(docker inspect -f '{{.Name}} exited with status {{.State.ExitCode}}' "${ids[@]}" | sed 's|^/||')
   "${compose[@]}" down --remove-orphans --timeout 10 >/dev/null 2>&1
   echo "  compose up to down: $((SECONDS - start)) s"
   if grep -qv 'status 0$' <<<"$exited"; then
