@@ -5,6 +5,7 @@ add_library(tasksync_runtime
   src/agent_core.cpp
   src/run_metrics.cpp
   src/reject_counts.cpp
+  src/link_health.cpp
   src/agent_node.cpp
   src/run_recorder.cpp
   src/timeseries_writer.cpp

@@ -38,6 +38,17 @@ TEST(SyncLaw, Eq25WithUnitGainEqualsEq17) {
   EXPECT_TRUE(test::matrices_near(sync_torque(SyncLaw::kNone, 3.0, vec2(0.1, 0.2), nb), vec2(0, 0), 0.0));
 }
 
+TEST(SyncLaw, AnEdgesWeightScalesItsWholeTermAndZeroRemovesIt) {
+  const VecX r_i = vec2(0.4, -0.2);
+  for (const SyncLaw law : {SyncLaw::kOutput, SyncLaw::kDelayCompensated}) {
+    const std::vector<NeighbourOutput> full{{vec2(1.0, 2.0), 0.25, 1.0}, {vec2(-3.0, 0.5), 0.5, 1.0}};
+    const std::vector<NeighbourOutput> faded{{vec2(1.0, 2.0), 0.25, 0.3}, {vec2(-3.0, 0.5), 0.5, 0.0}};
+    const std::vector<NeighbourOutput> first_only{full[0]};
+    EXPECT_TRUE(test::matrices_near(sync_torque(law, 7.0, r_i, faded), 0.3 * sync_torque(law, 7.0, r_i, first_only),
+                                    1e-14));
+  }
+}
+
 // Theorem 1's proof: on a balanced graph sum_i r_i^T tau_i = -Ks/2 sum_links |r_j - r_i|^2.
 TEST(SyncLaw, Eq17IsDissipativeOnBalancedGraph) {
   const CommunicationGraph ring({1, 2, 3, 4}, {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}, {2, 0}});

@@ -111,6 +111,7 @@ TEST_F(OutputValidation, CapsTheSizeBeforeParsing) {
   longest.set_step(std::numeric_limits<std::uint64_t>::max());
   longest.set_send_time(1.0);  // 0.0 is the default, which proto3 does not encode
   longest.set_wall_send_ns(-1);
+  for (int i = 0; i < kMaxIncomingLinks; ++i) longest.add_hears(std::numeric_limits<std::uint32_t>::max());
   EXPECT_EQ(bytes_of(longest).size(), wire::max_output_bytes(2));
   EXPECT_EQ(validator_.size_cap(), wire::max_output_bytes(2) + 64);
 

@@ -105,8 +105,11 @@ void expect_run_equals_sim(const std::string& scenario, const std::string& id) {
       agent.erase(key);
     }
   }
+  EXPECT_EQ(a["telemetry_gaps"], nlohmann::json::object());
+  a.erase("telemetry_gaps");
   for (auto& link : a["links"]) {  // wall-clock measurements: null in sim
-    for (const char* key : {"network_latency_p50", "network_latency_p99", "network_latency_max",
+    EXPECT_EQ(link["dds_liveliness_lost"], 0) << link;  // no deadline is set under the virtual clock
+    for (const char* key : {"dds_deadline_missed", "dds_liveliness_lost", "network_latency_p50", "network_latency_p99", "network_latency_max",
                             "clock_offset_correction", "network_latency_corrected_p50",
                             "network_latency_corrected_p99", "network_latency_corrected_max"}) {
       link.erase(key);

@@ -5,6 +5,8 @@
 namespace tasksync::netem {
 namespace {
 
+constexpr double kNoGapLimit = std::numeric_limits<double>::infinity();
+
 TEST(SampleHistory, InterpolatesLinearSignalsExactly) {
   SampleHistory<double> h(100);
   for (int k = 0; k < 50; ++k) h.push(k * 0.01, 3.0 * k * 0.01 - 1.0);
@@ -16,13 +18,28 @@ TEST(SampleHistory, HoldsEndsOutsideTheKeptRange) {
   SampleHistory<double> h(10);
   h.push(0.0, 5.0);
   h.push(1.0, 7.0);
-  bool clamped = false;
-  EXPECT_DOUBLE_EQ(h.at(-0.3, &clamped), 5.0);  // r_j(0) before t = 0
-  EXPECT_TRUE(clamped);
-  EXPECT_DOUBLE_EQ(h.at(2.0, &clamped), 7.0);
-  EXPECT_TRUE(clamped);
-  EXPECT_DOUBLE_EQ(h.at(0.5, &clamped), 6.0);
-  EXPECT_FALSE(clamped);
+  double stands_for = -1.0;
+  EXPECT_DOUBLE_EQ(h.at(-0.3, kNoGapLimit, &stands_for), 5.0);  // r_j(0) before t = 0
+  EXPECT_DOUBLE_EQ(stands_for, 0.0);
+  EXPECT_DOUBLE_EQ(h.at(2.0, kNoGapLimit, &stands_for), 7.0);
+  EXPECT_DOUBLE_EQ(stands_for, 1.0);
+  EXPECT_DOUBLE_EQ(h.at(0.5, kNoGapLimit, &stands_for), 6.0);
+  EXPECT_DOUBLE_EQ(stands_for, 0.5);
+}
+
+TEST(SampleHistory, HoldsTheSampleBeforeAGapInsteadOfInterpolatingAcrossIt) {
+  SampleHistory<double> h(10);
+  h.push(0.00, 1.0);
+  h.push(0.01, 2.0);  // then nothing for 0.5 s
+  h.push(0.51, 52.0);
+  h.push(0.52, 53.0);
+  double stands_for = -1.0;
+  EXPECT_DOUBLE_EQ(h.at(0.3, 0.05, &stands_for), 2.0);
+  EXPECT_DOUBLE_EQ(stands_for, 0.01);
+  EXPECT_NEAR(h.at(0.3), 31.0, 1e-12);  // without a limit: across the gap
+  EXPECT_NEAR(h.at(0.005, 0.05, &stands_for), 1.5, 1e-12);  // short gaps still interpolate
+  EXPECT_DOUBLE_EQ(stands_for, 0.005);
+  EXPECT_NEAR(h.at(0.515, 0.05), 52.5, 1e-12);
 }
 
 TEST(SampleHistory, OverwritesTheOldestWhenFull) {

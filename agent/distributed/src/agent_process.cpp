@@ -8,6 +8,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <cstdio>
+#include <memory>
 
 #include "tasksync/distributed/clock_sync.hpp"
 #include "tasksync/distributed/input_validator.hpp"
@@ -28,6 +29,11 @@ constexpr std::array<bool, transport::kChannelCount> kAgentReads{true, false, tr
 constexpr std::int32_t kFifoPriority = 50;
 /// Steps of telemetry per DDS sample: 20 ms of delay to the coordinator's view, 20x fewer samples.
 constexpr int kTelemetryBatch = 20;
+/// A joining agent's first step is this far ahead of the group's clock: time to set up [ns].
+constexpr std::int64_t kJoinLeadNs = 20'000'000;
+/// The virtual clock gives up on a neighbour DDS has seen gone this long [s] (longer than any
+/// pause of a loaded machine's lease renewal).
+constexpr double kVirtualLostGrace = 2.0;
 /// How long a real-time agent waits for its neighbours' last samples after its own last step.
 constexpr auto kRealtimeDrainGrace = std::chrono::milliseconds(200);
 
@@ -88,6 +94,24 @@ class ControlSink final : public transport::Sink {
   std::uint32_t id_;
 };
 
+/// A neighbour that DDS has seen gone for kVirtualLostGrace: what the virtual clock then says
+/// before giving up ("" while every neighbour is alive, or gone for less).
+std::string lost_neighbour(transport::Transport& net, const AgentNode& node, std::vector<double>& lost_since) {
+  const double now = static_cast<double>(monotonic_ns()) * 1e-9;
+  for (std::size_t slot = 0; slot < lost_since.size(); ++slot) {
+    const transport::SenderStatus status = net.sender_status(slot);
+    if (status.alive || status.liveliness_lost == 0) {
+      lost_since[slot] = -1.0;
+    } else if (lost_since[slot] < 0.0) {
+      lost_since[slot] = now;
+    } else if (now - lost_since[slot] > kVirtualLostGrace) {
+      return "neighbour " + std::to_string(node.sender_id(static_cast<int>(slot))) + " is gone (DDS liveliness lost " +
+             std::to_string(status.liveliness_lost) + " time(s))";
+    }
+  }
+  return "";
+}
+
 /// SCHED_FIFO, locked memory and 1 ns timer slack when permitted; warns when not.
 bool enter_realtime(int id) {
   prctl(PR_SET_TIMERSLACK, 1);
@@ -124,16 +148,20 @@ int run_agent(const ProcessOptions& options, int id) {
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code& ec, int) { interrupted = !ec; });
 
-  AgentNode node(scenario, index);
+  // The node is rebuilt as a joining one if this agent turns out to start into a running group.
+  auto node_ptr = std::make_unique<AgentNode>(scenario, index);
   transport::DdsOptions dds = dds_options(options, kAgentWrites, kAgentReads);
   dds.output_sender = id;
-  for (std::size_t slot = 0; slot < node.incoming_links().size(); ++slot) {
-    dds.output_subscriptions.push_back(node.sender_id(static_cast<int>(slot)));
+  // Failure detection (docs/reliability.md): liveliness under both clocks, the deadline only in
+  // real time, where samples come at the period.
+  dds.output_liveliness_lease = scenario.failure.liveliness_lease;
+  if (options.clock == Clock::kRealtime) dds.output_deadline = scenario.failure.deadline;
+  for (std::size_t slot = 0; slot < node_ptr->incoming_links().size(); ++slot) {
+    dds.output_subscriptions.push_back(node_ptr->sender_id(static_cast<int>(slot)));
   }
   int out_degree = 0;
   for (const LinkSpec& link : scenario.links) out_degree += link.from == index ? 1 : 0;
   transport::DdsTransport net(with_security(dds, scenario, agent_identity(id)));
-  OutputSink outputs(scenario, node);
   ControlSink control(scenario, options.run_id, id, options.clock == Clock::kRealtime);
   wire::Codec codec;
   wire::AgentReport report;
@@ -160,8 +188,8 @@ int run_agent(const ProcessOptions& options, int id) {
                   wire::encode_control(clock_reply(control.probe, control.probe_taken_ns, realtime_ns())));
       net.flush();
     }
-    const int in_degree = static_cast<int>(node.incoming_links().size());
-    if (!ready_sent && net.matched_writers(Channel::kOutput) >= in_degree &&
+    const int in_degree = static_cast<int>(node_ptr->incoming_links().size());
+    if (!ready_sent && !control.started && net.matched_writers(Channel::kOutput) >= in_degree &&
         net.matched_readers(Channel::kOutput) >= out_degree && net.matched_readers(Channel::kTelemetry) >= 1) {
       wire::RunControl ready;
       ready.set_kind(wire::RunControl::READY);
@@ -175,7 +203,7 @@ int run_agent(const ProcessOptions& options, int id) {
     if (std::chrono::steady_clock::now() > give_up_at) {
       fail(ready_sent ? "no START from the coordinator"
                       : "discovery incomplete: matched " + std::to_string(net.matched_writers(Channel::kOutput)) +
-                            " of " + std::to_string(node.incoming_links().size()) + " neighbours' outputs, " +
+                            " of " + std::to_string(node_ptr->incoming_links().size()) + " neighbours' outputs, " +
                             std::to_string(net.matched_readers(Channel::kTelemetry)) + " coordinator");
       return 1;
     }
@@ -184,11 +212,32 @@ int run_agent(const ProcessOptions& options, int id) {
   if (!control.started) return interrupted ? 1 : 0;
 
   const bool realtime = options.clock == Clock::kRealtime;
+  const long steps = scenario.steps();
+  const std::int64_t period_ns = static_cast<std::int64_t>(scenario.dt * 1e9 + 0.5);
+  // START before our READY: the group runs already, and this agent (re)joins it. In real time
+  // it catches up to the group's clock; the virtual clock cannot rejoin (docs/reliability.md).
+  long first_step = 0;
+  if (!ready_sent) {
+    if (!realtime) {
+      fail("the group started without this agent; under the virtual clock a restarted agent cannot rejoin "
+           "(its neighbours wait for samples it never sent): restart the run, or use --clock realtime");
+      return 1;
+    }
+    const std::int64_t behind_ns = realtime_ns() + kJoinLeadNs - control.start_wall_ns;
+    first_step = std::max(0L, static_cast<long>((behind_ns + period_ns - 1) / period_ns));
+    if (first_step > steps) {
+      fail("the group's run is over: joined at t = " + std::to_string(first_step * scenario.dt) + " s");
+      return 1;
+    }
+    node_ptr = std::make_unique<AgentNode>(scenario, index, /*joining=*/true);
+    std::fprintf(stderr, "%s: joining the running group at t = %.3f s\n", name.c_str(), first_step * scenario.dt);
+  }
+  AgentNode& node = *node_ptr;
+  OutputSink outputs(scenario, node);
   netem::DelayStatistics lateness;
   long deadline_misses = 0;
   bool fifo = false;
   std::int64_t t0_monotonic = 0;
-  const std::int64_t period_ns = static_cast<std::int64_t>(scenario.dt * 1e9 + 0.5);
   if (realtime) {
     fifo = enter_realtime(id);
     t0_monotonic = monotonic_ns() + (control.start_wall_ns - realtime_ns());
@@ -196,9 +245,11 @@ int run_agent(const ProcessOptions& options, int id) {
 
   OutputSample out;
   StepTelemetry telemetry;
-  const long steps = scenario.steps();
   long sent = 0;
-  for (long k = 0; k <= steps && report.ok(); ++k) {
+  const std::size_t in_degree = node.incoming_links().size();
+  std::vector<transport::SenderStatus> senders(in_degree);
+  std::vector<double> lost_since(in_degree, -1.0);  ///< virtual clock: when liveliness went [s]
+  for (long k = first_step; k <= steps && report.ok(); ++k) {
     if (realtime) {
       const std::int64_t deadline = t0_monotonic + k * period_ns;
       sleep_until(deadline);
@@ -214,6 +265,12 @@ int run_agent(const ProcessOptions& options, int id) {
     net.publish(Channel::kOutput, id, wire::encode_output(out, realtime_ns(), codec));
     ++sent;
     net.take(Channel::kOutput, outputs);
+    // DDS's verdict on each neighbour. The virtual clock keeps its numbers to the link models
+    // (equal to `sim`): there liveliness only ends a wait that can no longer succeed.
+    for (std::size_t slot = 0; slot < in_degree; ++slot) {
+      senders[slot] = net.sender_status(slot);
+      if (realtime) node.set_sender_alive(static_cast<int>(slot), senders[slot].alive);
+    }
     if (!realtime) {
       // Virtual clock: wait on the transport for the samples the link model says have arrived.
       give_up_at = deadline_of();
@@ -228,6 +285,10 @@ int run_agent(const ProcessOptions& options, int id) {
         net.take(Channel::kOutput, outputs);
         io.poll();
         net.take(Channel::kControl, control);
+        if (const std::string lost = lost_neighbour(net, node, lost_since); !lost.empty()) {
+          fail("step " + std::to_string(k) + ": " + lost + "; the virtual clock cannot go on without it");
+          break;
+        }
       }
     }
     io.poll();
@@ -282,6 +343,9 @@ int run_agent(const ProcessOptions& options, int id) {
     link->set_delay_p50(r.delay_p50);
     link->set_delay_p99(r.delay_p99);
     link->set_delay_max(r.delay_max);
+    wire::put_health(r.health, *link->mutable_health());
+    link->mutable_health()->set_dds_deadline_missed(senders[slot].deadline_missed);
+    link->mutable_health()->set_dds_liveliness_lost(senders[slot].liveliness_lost);
   }
   if (realtime) {
     wire::LoopStats* loop = report.mutable_loop();

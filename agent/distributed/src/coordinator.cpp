@@ -24,16 +24,24 @@ using transport::Channel;
 
 constexpr std::array<bool, transport::kChannelCount> kCoordinatorWrites{false, false, true};
 constexpr std::array<bool, transport::kChannelCount> kCoordinatorReads{false, true, true};
+/// An agent silent this long is taken to be down: the steps it owes are recorded without it,
+/// and at the end it is named as lost.
+constexpr auto kAgentLostAfter = std::chrono::seconds(2);
 /// Lead of the real-time start over the START message, for it to reach every agent [ns].
 constexpr std::int64_t kRealtimeStartLeadNs = 500'000'000;
 
 /// Telemetry of the steps not yet complete, in a ring indexed by step (bounded by the agents'
-/// largest lead over each other), plus the agents' final reports.
+/// largest lead over each other), plus the agents' final reports. A step that an agent never
+/// sends (it was down) is recorded without it once it cannot come any more, and the gap is kept
+/// (docs/reliability.md): when the ring is full, and in real time when the others are a second
+/// ahead, or silent at the end.
 class TelemetrySink final : public transport::Sink {
  public:
-  TelemetrySink(const Scenario& s, RunRecorder& recorder)
+  TelemetrySink(const Scenario& s, RunRecorder& recorder, bool realtime)
       : s_(s), recorder_(recorder), n_(s.agents.size()), capacity_(history_capacity(s)), slots_(capacity_ * n_),
-        filled_(capacity_, 0), reports_(n_), incoming_(n_) {
+        has_(capacity_ * n_, false), filled_(capacity_, 0), reports_(n_), incoming_(n_), last_heard_(n_),
+        gaps_(n_), lag_(realtime ? std::min<long>(static_cast<long>(capacity_) - 1, std::lround(1.0 / s.dt))
+                                 : static_cast<long>(capacity_)) {
     effective_now.assign(s.links.size(), std::nan(""));
     for (std::size_t l = 0; l < s.links.size(); ++l) incoming_[s.links[l].to].push_back(static_cast<int>(l));
   }
@@ -51,6 +59,7 @@ class TelemetrySink final : public transport::Sink {
         return;
       }
       reports_[index] = r;
+      last_heard_[index] = std::chrono::steady_clock::now();
       if (!r.ok() && failure.empty()) failure = "agent " + std::to_string(r.agent()) + ": " + r.error();
       return;
     }
@@ -64,22 +73,51 @@ class TelemetrySink final : public transport::Sink {
     if (step.status != StepStatus::kOk && failure.empty()) {
       failure = "agent " + std::to_string(step.agent) + ": " + describe(step.status);
     }
-    if (step.step < next_step || step.step >= next_step + static_cast<long>(capacity_)) {
+    if (step.step < next_step) {
       ++dropped;
       return;
     }
-    const std::size_t ring = step.step % capacity_;
     const int agent = wire::agent_index(s_, step.agent);
-    slots_[ring * n_ + agent] = step;
-    for (std::size_t slot = 0; slot < incoming_[agent].size(); ++slot) {
-      effective_now[incoming_[agent][slot]] = step.effective_delay[static_cast<int>(slot)];
+    last_heard_[agent] = std::chrono::steady_clock::now();
+    newest_ = std::max(newest_, step.step);
+    // Steps that far behind cannot complete any more.
+    while (next_step + lag_ <= newest_) record_next();
+    const std::size_t slot = (step.step % capacity_) * n_ + agent;
+    if (has_[slot]) {
+      ++dropped;  // a second copy of a step
+      return;
     }
-    ++filled_[ring];
-    for (std::size_t r = next_step % capacity_; filled_[r] == n_; r = next_step % capacity_) {
-      recorder_.record(std::span(slots_).subspan(r * n_, n_));
-      filled_[r] = 0;
-      ++next_step;
+    slots_[slot] = step;
+    has_[slot] = true;
+    for (std::size_t link = 0; link < incoming_[agent].size(); ++link) {
+      effective_now[incoming_[agent][link]] = step.effective_delay[static_cast<int>(link)];
     }
+    ++filled_[step.step % capacity_];
+    while (next_step <= newest_ && filled_[next_step % capacity_] == n_) record_next();
+  }
+
+  /// Real time: when the steps have not advanced for `quiet`, the agents that the next step still
+  /// waits for have been silent as long, and every other agent has reported, records the rest
+  /// of the run without them.
+  void record_without_silent(long total_steps, std::chrono::steady_clock::duration quiet) {
+    const auto now = std::chrono::steady_clock::now();
+    if (next_step >= total_steps || next_step > newest_) return;
+    const std::size_t ring = (next_step % capacity_) * n_;
+    for (std::size_t a = 0; a < n_; ++a) {
+      const bool waited_for = !has_[ring + a];
+      if (waited_for && now - last_heard_[a] < quiet) return;
+      if (!waited_for && !reports_[a]) return;
+    }
+    while (next_step <= newest_) record_next();
+  }
+
+  /// Agents without a final report that have sent nothing for `quiet`.
+  std::vector<int> silent_without_report(std::chrono::steady_clock::duration quiet) const {
+    std::vector<int> out;
+    for (std::size_t a = 0; a < n_; ++a) {
+      if (!reports_[a] && std::chrono::steady_clock::now() - last_heard_[a] >= quiet) out.push_back(static_cast<int>(a));
+    }
+    return out;
   }
 
   bool all_reported() const {
@@ -89,6 +127,10 @@ class TelemetrySink final : public transport::Sink {
     return true;
   }
   const std::vector<std::optional<wire::AgentReport>>& reports() const { return reports_; }
+  /// Per agent (scenario order): the [from, to] control times of the steps recorded without it.
+  const std::vector<std::vector<std::pair<double, double>>>& gaps() const { return gaps_; }
+  /// The newest step any agent sent, -1 before the first.
+  long newest() const { return newest_; }
 
   long next_step = 0;  ///< first step not yet recorded
   long invalid = 0, dropped = 0;
@@ -96,13 +138,42 @@ class TelemetrySink final : public transport::Sink {
   std::vector<double> effective_now;  ///< per link: the newest T^ reported [s]
 
  private:
+  /// Records next_step with whatever arrived; an agent missing from it enters its gap.
+  void record_next() {
+    const std::size_t ring = (next_step % capacity_) * n_;
+    const double t = next_step * s_.dt;
+    for (std::size_t a = 0; a < n_; ++a) {
+      if (has_[ring + a]) {
+        has_[ring + a] = false;
+        continue;
+      }
+      StepTelemetry& hole = slots_[ring + a];
+      hole.agent = s_.agents[a].id;
+      hole.step = next_step;
+      hole.t = t;
+      hole.xd = s_.trajectory.at(t).x;
+      hole.present = false;
+      auto& gaps = gaps_[a];
+      if (!gaps.empty() && std::abs(gaps.back().second - (t - s_.dt)) < 0.5 * s_.dt) gaps.back().second = t;
+      else gaps.emplace_back(t, t);
+    }
+    recorder_.record(std::span(slots_).subspan(ring, n_));
+    filled_[next_step % capacity_] = 0;
+    ++next_step;
+  }
+
   const Scenario& s_;
   RunRecorder& recorder_;
   std::size_t n_, capacity_;
   std::vector<StepTelemetry> slots_;
+  std::vector<bool> has_;  ///< per ring slot and agent: its step arrived
   std::vector<std::size_t> filled_;
   std::vector<std::optional<wire::AgentReport>> reports_;
   std::vector<std::vector<int>> incoming_;  ///< per agent: its incoming link indices, in order
+  std::vector<std::chrono::steady_clock::time_point> last_heard_;  ///< per agent: its newest telemetry
+  std::vector<std::vector<std::pair<double, double>>> gaps_;
+  long lag_;  ///< steps the newest may run ahead of the oldest incomplete one
+  long newest_ = -1;
   wire::Codec codec_;
   StepTelemetry step_;
 };
@@ -210,7 +281,8 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   transport::DdsTransport net(
       with_security(dds_options(options, kCoordinatorWrites, kCoordinatorReads), scenario, kCoordinatorIdentity));
   RunRecorder recorder(scenario, out_dir);
-  TelemetrySink telemetry(scenario, recorder);
+  const bool realtime = options.clock == Clock::kRealtime;
+  TelemetrySink telemetry(scenario, recorder, realtime);
   ReadySink ready(scenario, options.run_id, options.clock == Clock::kRealtime);
   std::unique_ptr<StatusServer> status_server;
   if (options.status_port >= 0) {
@@ -259,11 +331,18 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   auto last_progress = std::chrono::steady_clock::now();
   long last_next = 0;
   give_up_at = std::chrono::steady_clock::now() + options.timeout;
-  while (failure.empty() && !interrupted && !(telemetry.all_reported() && telemetry.next_step >= total_steps)) {
+  std::vector<int> lost;  ///< agents that never sent their final report
+  while (failure.empty() && !interrupted) {
+    if (telemetry.next_step >= total_steps) {
+      if (telemetry.all_reported()) break;
+      // An agent that died and did not come back sends no report: wait a while, then say so.
+      if (realtime && !(lost = telemetry.silent_without_report(kAgentLostAfter)).empty()) break;
+    }
     net.wait(std::chrono::milliseconds(50));
     net.take(Channel::kTelemetry, telemetry);
     io.poll();
     if (!telemetry.failure.empty()) failure = telemetry.failure;
+    if (realtime) telemetry.record_without_silent(total_steps, kAgentLostAfter);
     const auto now = std::chrono::steady_clock::now();
     if (telemetry.next_step != last_next) {
       last_next = telemetry.next_step;
@@ -279,6 +358,14 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
                    telemetry.dropped);
     }
   }
+  if (failure.empty() && !lost.empty()) {
+    for (const int a : lost) {
+      const auto& gaps = telemetry.gaps()[a];
+      failure += (failure.empty() ? "" : "; ") + std::string("agent ") + std::to_string(scenario.agents[a].id) +
+                 " sent no final report" +
+                 (gaps.empty() ? "" : " (its telemetry stopped at t = " + std::to_string(gaps.back().first) + " s)");
+    }
+  }
   if (live) std::fprintf(stderr, "\r%70s\r", "");
   const std::string status = interrupted ? "incomplete" : failure.empty() ? "ok" : "failed";
   publish_control(net, options.run_id, wire::RunControl::STOP, 0, status);
@@ -289,6 +376,7 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   nlohmann::json rejected_outputs = nlohmann::json::object();
   nlohmann::json rejected_control = {{"coordinator", ready.validator.rejected().to_json()}};
   std::vector<LinkLatency> latency(scenario.links.size(), {NAN, NAN, NAN});  // NaN: no report
+  std::vector<nlohmann::json> dds_health(scenario.links.size(), nlohmann::json::object());
   for (const auto& report : telemetry.reports()) {
     if (!report) continue;
     for (const wire::LinkStats& l : report->links()) {
@@ -316,7 +404,10 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
         r.effective_max = l.effective_max();
         r.effective_rate_max = l.effective_rate_max();
         r.gaps = static_cast<long>(l.gaps());
+        r.health = wire::get_health(l.health());
         recorder.set_link_result(static_cast<int>(k), r);
+        dds_health[k] = {{"dds_deadline_missed", l.health().dds_deadline_missed()},
+                         {"dds_liveliness_lost", l.health().dds_liveliness_lost()}};
       }
     }
     if (report->has_loop()) {
@@ -347,11 +438,24 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   run_keys["rejected"] = {{"outputs_unattributed", rejected_outputs}, {"control", rejected_control}};
   if (options.clock == Clock::kRealtime && start_wall_ns > 0) run_keys["start_wall_time"] = start_wall_ns * 1e-9;
   std::vector<std::string> warnings;
-  const SummaryAdditions clock_keys = clock_summary(scenario, clocks, start_wall_ns > 0, latency, warnings);
+  SummaryAdditions additions = clock_summary(scenario, clocks, start_wall_ns > 0, latency, warnings);
+  additions.links.resize(scenario.links.size(), nlohmann::json::object());
+  for (std::size_t k = 0; k < scenario.links.size(); ++k) additions.links[k].update(dds_health[k]);
+  nlohmann::json gaps = nlohmann::json::object();
+  for (std::size_t a = 0; a < scenario.agents.size(); ++a) {
+    if (telemetry.gaps()[a].empty()) continue;
+    nlohmann::json intervals = nlohmann::json::array();
+    for (const auto& [from, to] : telemetry.gaps()[a]) intervals.push_back({from, to});
+    gaps[std::to_string(scenario.agents[a].id)] = intervals;
+    warnings.push_back("agent " + std::to_string(scenario.agents[a].id) + ": " + std::to_string(intervals.size()) +
+                       " telemetry gap(s), first from t = " + std::to_string(telemetry.gaps()[a].front().first) +
+                       " s: the metrics leave those steps out");
+  }
   for (const std::string& w : warnings) std::fprintf(stderr, "coordinator: warning: %s\n", w.c_str());
+  run_keys["telemetry_gaps"] = gaps;
   run_keys["warnings"] = warnings;
   recorder.finish(run_keys, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(),
-                  clock_keys);
+                  additions);
   if (!failure.empty()) std::fprintf(stderr, "coordinator: run failed: %s\n", failure.c_str());
   return status == "ok" ? 0 : 1;
 }

@@ -69,6 +69,8 @@ OutputVerdict OutputValidator::check(std::uint32_t key, std::span<const std::uin
     out.r[i] = message_.r(i);
     out.x[i] = message_.x(i);
   }
+  out.hears_count = message_.hears_size();
+  for (int i = 0; i < out.hears_count; ++i) out.hears[i] = static_cast<int>(message_.hears(i));
   wall_send_ns = message_.wall_send_ns();
   link.last_step = out.step;
   link.last_send_time = out.send_time;
@@ -79,7 +81,9 @@ std::optional<SampleReject> OutputValidator::check_fields(const Link& link, std:
                                                           long receiver_step) const {
   const AgentOutput& m = message_;
   if (m.sender() != key) return SampleReject::kSenderMismatch;
-  if (m.r_size() != task_dim_ || m.x_size() != task_dim_) return SampleReject::kWrongDimension;
+  if (m.r_size() != task_dim_ || m.x_size() != task_dim_ || m.hears_size() > kMaxIncomingLinks) {
+    return SampleReject::kWrongDimension;
+  }
   if (!std::isfinite(m.send_time())) return SampleReject::kNonFinite;
   const double bound = scenario_.wire_max_abs_value;
   for (const auto* field : {&m.r(), &m.x()}) {

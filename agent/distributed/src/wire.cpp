@@ -46,6 +46,8 @@ std::span<const std::uint8_t> encode_output(const OutputSample& s, std::int64_t 
   m.set_wall_send_ns(wall_send_ns);
   put(s.r, m.mutable_r());
   put(s.x, m.mutable_x());
+  m.mutable_hears()->Clear();
+  for (int i = 0; i < s.hears_count; ++i) m.add_hears(static_cast<std::uint32_t>(s.hears[i]));
   codec.buffer.reserve(max_output_bytes(kMaxTaskDim));  // no reallocation as the step's varint grows
   return serialize(m, codec);
 }
@@ -65,6 +67,7 @@ void append_step(const tasksync::StepTelemetry& s, Codec& codec) {
   put(s.theta_hat, m.mutable_theta_hat());
   m.set_det_jjt(s.det_jjt);
   put(s.effective_delay, m.mutable_effective_delay());
+  put(s.link_weight, m.mutable_link_weight());
 }
 
 int batch_size(const Codec& codec) {
@@ -107,9 +110,10 @@ bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, tasksyn
   // One per incoming link; NaN marks a gap, so only the count is checked.
   int incoming = 0;
   for (const LinkSpec& link : scenario.links) incoming += link.to == index ? 1 : 0;
-  if (m.effective_delay_size() != incoming) return false;
+  if (m.effective_delay_size() != incoming || !get(m.link_weight(), incoming, out.link_weight)) return false;
   out.effective_delay.resize(incoming);
   for (int k = 0; k < incoming; ++k) out.effective_delay[k] = m.effective_delay(k);
+  out.present = true;
   return true;
 }
 
@@ -122,6 +126,38 @@ std::vector<std::uint8_t> encode_control(const RunControl& control) {
 bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control) {
   return control.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) &&
          control.kind() != RunControl::KIND_UNSPECIFIED;
+}
+
+void put_health(const LinkHealthSummary& h, wire::LinkHealth& out) {
+  out.set_deadline_missed(h.deadline_missed);
+  out.set_recovered(h.recovered);
+  out.set_dropped(h.dropped);
+  out.set_readmitted(h.readmitted);
+  out.set_dropped_seconds(h.dropped_seconds);
+  out.set_events_total(h.events_total);
+  for (const tasksync::LinkEvent& e : h.events) {
+    wire::LinkEvent& event = *out.add_events();
+    event.set_kind(static_cast<wire::LinkEvent::Kind>(e.kind));
+    event.set_t(e.t);
+    event.set_cause(static_cast<wire::LinkEvent::Cause>(e.cause));
+  }
+}
+
+LinkHealthSummary get_health(const wire::LinkHealth& h) {
+  LinkHealthSummary out;
+  out.deadline_missed = static_cast<long>(h.deadline_missed());
+  out.recovered = static_cast<long>(h.recovered());
+  out.dropped = static_cast<long>(h.dropped());
+  out.readmitted = static_cast<long>(h.readmitted());
+  out.dropped_seconds = h.dropped_seconds();
+  out.events_total = static_cast<long>(h.events_total());
+  for (const wire::LinkEvent& e : h.events()) {
+    // Telemetry comes from authenticated agents; out-of-range enums still must not index arrays.
+    if (!wire::LinkEvent::Kind_IsValid(e.kind()) || !wire::LinkEvent::Cause_IsValid(e.cause())) continue;
+    out.events.push_back({static_cast<tasksync::LinkEvent::Kind>(e.kind()), e.t(),
+                          static_cast<DropCause>(e.cause())});
+  }
+  return out;
 }
 
 }  // namespace tasksync::wire

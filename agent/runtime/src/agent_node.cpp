@@ -1,6 +1,8 @@
 #include "tasksync/runtime/agent_node.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 #include <stdexcept>
 
 namespace tasksync {
@@ -13,7 +15,19 @@ std::size_t history_capacity(const Scenario& s) {
   return static_cast<std::size_t>(std::ceil(total_delay / s.dt)) + 2 * s.agents.size() + 4;
 }
 
-AgentNode::AgentNode(const Scenario& scenario, int index)
+LinkHealthSummary summarize(const LinkHealth& health) {
+  LinkHealthSummary out;
+  out.deadline_missed = health.count(LinkEvent::Kind::kDeadlineMissed);
+  out.recovered = health.count(LinkEvent::Kind::kRecovered);
+  out.dropped = health.count(LinkEvent::Kind::kDropped);
+  out.readmitted = health.count(LinkEvent::Kind::kReadmitted);
+  out.dropped_seconds = health.dropped_seconds();
+  out.events.assign(health.events().begin(), health.events().begin() + static_cast<long>(health.event_count()));
+  out.events_total = static_cast<long>(health.event_total());
+  return out;
+}
+
+AgentNode::AgentNode(const Scenario& scenario, int index, bool joining)
     : scenario_(scenario), index_(index), core_(scenario.agents[index], scenario.substeps) {
   const std::size_t capacity = history_capacity(scenario);
   const int m = scenario.trajectory.dim();
@@ -30,7 +44,14 @@ AgentNode::AgentNode(const Scenario& scenario, int index)
     previous_effective_.push_back(std::nan(""));
     reports_.emplace_back();
     reports_.back().link = static_cast<int>(l);
-    inputs_.push_back({VecX::Zero(m), link.d * link.d});
+    inputs_.push_back({VecX::Zero(m), link.d * link.d, 0.0});
+    health_.emplace_back(scenario.failure, scenario.dt, joining);
+    alive_.push_back(true);
+    heard_.push_back(true);
+    hears_us_.emplace_back(2 * capacity, true);
+    bool sends_back = false;
+    for (const LinkSpec& back : scenario.links) sends_back |= back.from == index && back.to == link.from;
+    sends_back_.push_back(sends_back);
   }
   if (incoming_.size() > static_cast<std::size_t>(kMaxIncomingLinks)) {
     throw std::invalid_argument("agent " + std::to_string(id()) + ": more than " +
@@ -48,6 +69,10 @@ StepStatus AgentNode::begin_step(long k, OutputSample& out) {
   out.send_time = t;
   out.r = core_.state().r;
   out.x = core_.state().x;
+  out.hears_count = 0;
+  for (std::size_t slot = 0; slot < incoming_.size(); ++slot) {
+    if (health_[slot].hears()) out.hears[out.hears_count++] = sender_id(static_cast<int>(slot));
+  }
   return status;
 }
 
@@ -61,6 +86,10 @@ bool AgentNode::receive(const OutputSample& sample) {
       return true;
     }
     newest_step_[slot] = sample.step;
+    // Whether the sender hears us travels with the sample: it counts once the sample is used.
+    const auto hears = std::span(sample.hears).first(static_cast<std::size_t>(sample.hears_count));
+    hears_us_[slot][sample.step % hears_us_[slot].size()] =
+        !sends_back_[slot] || std::find(hears.begin(), hears.end(), core_.id()) != hears.end();
     if (BufferedLink* link = buffered_[slot].get()) {
       // The link model decides the sample's fate; the shim holds it until it is due.
       const netem::Arrival arrival = link->model.fate(sample.step, sample.send_time);
@@ -109,6 +138,7 @@ LinkResult AgentNode::link_result(int slot, long sent) const {
   result.effective_max = report.effective.max();
   result.effective_rate_max = report.effective_rate_max;
   result.gaps = report.gaps;
+  result.health = summarize(health_[slot]);
   return result;
 }
 
@@ -119,36 +149,43 @@ bool AgentNode::has_received_through(long k) const {
   return true;
 }
 
-double AgentNode::read_ideal(int slot, double t) {
+double AgentNode::read_ideal(int slot, double t, double& staleness) {
   netem::SampleHistory<VecX>& history = histories_[slot];
   // Under the real-time clock nothing may have arrived yet: the link then contributes nothing.
-  inputs_[slot].present = !history.empty();
-  if (!inputs_[slot].present) return std::nan("");
+  staleness = std::nan("");
+  if (history.empty()) return std::nan("");
   const double send_time = t - scenario_.links[incoming_[slot]].delay().at(t);
-  inputs_[slot].r = history.at(send_time);  // r_j(0) before t = 0
-  // The age of what was read: under the real-time clock the wanted sample may not have arrived
-  // yet, and the newest one stands in for it.
-  const double read_time = std::max(std::min(send_time, history.time(history.size() - 1)), 0.0);
-  reports_[slot].delay.add(t - read_time);
-  return t - read_time;
+  double stands_for = 0.0;
+  inputs_[slot].r = history.at(send_time, scenario_.failure.deadline, &stands_for);  // r_j(0) before t = 0
+  // Under the real-time clock the wanted sample may not have arrived yet (or never will): the
+  // newest one, or the one before a gap, stands in for it. Before t = 0 r_j(0) is the paper's
+  // own convention; later, a stand-in from after the wanted time (a neighbour that rejoined, of
+  // which nothing that old exists) is just as far off.
+  staleness = send_time <= 0.0 ? 0.0 : std::abs(send_time - stands_for);
+  const long used_step = std::lround(std::floor(std::max(stands_for, 0.0) / scenario_.dt + 1e-6));
+  heard_[slot] = hears_us_[slot][used_step % hears_us_[slot].size()];
+  reports_[slot].delay.add(t - stands_for);
+  return t - stands_for;
 }
 
-double AgentNode::read_buffered(int slot, double t) {
+double AgentNode::read_buffered(int slot, double t, double& staleness) {
   BufferedLink& link = *buffered_[slot];
   LinkReport& report = reports_[slot];
   link.shim.release(t, [&](const netem::TimedSample<VecX>& s) {
     report.delay.add(t - s.send_time);  // release - send
+    link.last_release_time = t;
     if (s.step < link.last_released_step) ++report.counts.reordered;
     link.last_released_step = std::max(link.last_released_step, s.step);
+    heard_[slot] = hears_us_[slot][link.last_released_step % hears_us_[slot].size()];
     switch (link.buffer.push(s.step, s.send_time, s.value, t)) {
       case netem::JitterBuffer<VecX>::Push::kAccepted: break;
       case netem::JitterBuffer<VecX>::Push::kDuplicate: ++report.counts.duplicates; break;
       case netem::JitterBuffer<VecX>::Push::kLate: ++report.counts.late_dropped; break;
     }
   });
+  staleness = t - link.last_release_time;
   double effective = 0.0;
-  inputs_[slot].present = link.buffer.read(t, inputs_[slot].r, effective);
-  if (!inputs_[slot].present) {
+  if (!link.buffer.read(t, inputs_[slot].r, effective)) {
     ++report.gaps;
     return std::nan("");
   }
@@ -158,10 +195,15 @@ double AgentNode::read_buffered(int slot, double t) {
 void AgentNode::finish_step(long k, bool last, StepTelemetry& out) {
   const double t = k * scenario_.dt;
   out.effective_delay.resize(static_cast<int>(incoming_.size()));
+  out.link_weight.resize(static_cast<int>(incoming_.size()));
   for (std::size_t slot = 0; slot < incoming_.size(); ++slot) {
     const int s = static_cast<int>(slot);
-    const double effective = buffered_[slot] ? read_buffered(s, t) : read_ideal(s, t);
+    double staleness = 0.0;
+    const double effective = buffered_[slot] ? read_buffered(s, t, staleness) : read_ideal(s, t, staleness);
+    const double weight = health_[slot].update(t, staleness, alive_[slot], heard_[slot]);
+    inputs_[slot].weight = std::isnan(effective) ? 0.0 : weight;
     out.effective_delay[s] = effective;
+    out.link_weight[s] = inputs_[slot].weight;
     if (std::isnan(effective)) continue;
     LinkReport& report = reports_[slot];
     report.effective.add(effective);

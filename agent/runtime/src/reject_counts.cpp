@@ -44,7 +44,7 @@ const char* describe(SampleReject reason) {
     case SampleReject::kOversized: return "larger than the size cap, not parsed";
     case SampleReject::kMalformed: return "does not parse";
     case SampleReject::kSenderMismatch: return "the payload names another sender than the key";
-    case SampleReject::kWrongDimension: return "r or X is not of the task dimension";
+    case SampleReject::kWrongDimension: return "r or X is not of the task dimension, or hears lists more than 16 ids";
     case SampleReject::kNonFinite: return "NaN or Inf in the send time, r or X";
     case SampleReject::kOutOfBound: return "a component of r or X exceeds wire.max_abs_value";
     case SampleReject::kBadWallStamp: return "the wall stamp is not a positive CLOCK_REALTIME time";

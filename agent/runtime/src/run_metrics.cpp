@@ -39,6 +39,19 @@ nlohmann::json delay_model_json(const netem::DelayModel& d) {
   return {{"offset", d.offset()}, {"terms", terms}};
 }
 
+/// LinkHealth's account of a link (docs/reliability.md).
+nlohmann::json health_json(const LinkHealthSummary& h) {
+  nlohmann::json events = nlohmann::json::array();
+  for (const LinkEvent& e : h.events) {
+    nlohmann::json event = {{"t", e.t}, {"event", to_string(e.kind)}};
+    if (e.kind == LinkEvent::Kind::kDropped) event["cause"] = to_string(e.cause);
+    events.push_back(event);
+  }
+  return {{"deadline_missed", h.deadline_missed}, {"recovered", h.recovered},   {"dropped", h.dropped},
+          {"readmitted", h.readmitted},           {"dropped_seconds", h.dropped_seconds},
+          {"events", events},                     {"events_total", h.events_total}};
+}
+
 }  // namespace
 
 RunMetrics::RunMetrics(const Scenario& scenario) : scenario_(scenario) {
@@ -62,6 +75,10 @@ void RunMetrics::record_step(double t, std::span<const AgentSample> agents, cons
   const bool after_10 = t >= kMaxWindowStart - kTimeEpsilon;
   for (size_t i = 0; i < agents_.size(); ++i) {
     AgentTrack& track = agents_[i];
+    if (!agents[i].present) {
+      ++track.missing_steps;
+      continue;
+    }
     const double error = (agents[i].x - desired).norm();
     if (!track.started) {
       track.det_initial = agents[i].det_jjt;
@@ -78,6 +95,7 @@ void RunMetrics::record_step(double t, std::span<const AgentSample> agents, cons
   }
   worst_sync_error_ = 0;
   for (PairTrack& pair : pairs_) {
+    if (!agents[pair.a].present || !agents[pair.b].present) continue;
     const double error = (agents[pair.b].x - agents[pair.a].x).norm();
     worst_sync_error_ = std::max(worst_sync_error_, error);
     pair.last = error;
@@ -123,6 +141,7 @@ nlohmann::json RunMetrics::summary() const {
         {"det_JJt_initial", a.det_initial},
         {"det_JJt_final", a.det_final},
         {"subtask", subtask_json(scenario_.agents[i].gains.subtask)},
+        {"missing_steps", a.missing_steps},
     };
   }
   nlohmann::json pairs = nlohmann::json::array();
@@ -158,7 +177,8 @@ nlohmann::json RunMetrics::summary() const {
                      {"duplicates", l.result.counts.duplicates},
                      {"invalid", l.result.counts.invalid.total()},
                      {"invalid_by_reason", l.result.counts.invalid.to_json()},
-                     {"reordered", l.result.counts.reordered}});
+                     {"reordered", l.result.counts.reordered},
+                     {"health", health_json(l.result.health)}});
   }
   return {{"agents", agents},
           {"pairs", pairs},

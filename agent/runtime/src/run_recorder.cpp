@@ -46,8 +46,8 @@ void RunRecorder::record(std::span<const StepTelemetry> agents) {
   const bool row = k % scenario_.sample_every() == 0 || k == scenario_.steps();
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const StepTelemetry& a = agents[i];
-    samples_[i] = {a.x, a.q, a.det_jjt};
-    if (!row) continue;
+    samples_[i] = {a.x, a.q, a.det_jjt, a.present};
+    if (!row || !a.present) continue;
     csv_.write({a.t, a.agent, a.x, a.xd, a.q, a.det_jjt, a.r, a.jt_tau, a.theta_hat});
     // The configured delay at this receiving time (with delay steps) beside what tau used.
     int slot = 0;

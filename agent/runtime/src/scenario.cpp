@@ -417,7 +417,7 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   for (const std::string& assignment : overrides) apply_override(root_yaml, assignment);
   const ConfigNode root(root_yaml, file, "");
   root.expect_keys({"name", "description", "duration", "dt", "integrator", "trajectory",
-                    "controller", "sync", "agents", "links", "output", "seed", "wire", "security"});
+                    "controller", "sync", "agents", "links", "output", "seed", "wire", "security", "failure"});
 
   Scenario s;
   s.file = file;
@@ -435,6 +435,23 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
     const ConfigNode bound = (*wire)["max_abs_value"];
     s.wire_max_abs_value = bound.positive_number();
     if (!std::isfinite(s.wire_max_abs_value)) bound.fail("expected a finite number");
+  }
+  if (auto failure = root.find("failure")) {
+    failure->expect_keys({"deadline", "fade", "drop_after", "readmit_after", "liveliness_lease"});
+    FailurePolicy& f = s.failure;
+    const auto seconds = [&](const char* key, double& value) {
+      if (auto v = failure->find(key)) value = v->positive_number();
+    };
+    seconds("deadline", f.deadline);
+    seconds("fade", f.fade);
+    seconds("drop_after", f.drop_after);
+    seconds("readmit_after", f.readmit_after);
+    seconds("liveliness_lease", f.liveliness_lease);
+    if (f.deadline < s.dt) (*failure)["deadline"].fail("expected at least dt (" + std::to_string(s.dt) + " s)");
+    if (f.drop_after <= f.deadline) {
+      (*failure)[failure->has("drop_after") ? "drop_after" : "deadline"].fail(
+          "expected drop_after > deadline (" + std::to_string(f.drop_after) + " <= " + std::to_string(f.deadline) + ")");
+    }
   }
   if (auto security = root.find("security")) {
     security->expect_keys({"dir"});

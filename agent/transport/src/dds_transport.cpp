@@ -29,9 +29,14 @@ const char* channel_name(int c) {
 }
 
 /// QoS per topic, documented in docs/transport.md.
-dds_qos_t* channel_qos(int c, bool realtime_outputs, bool reader) {
+dds_qos_t* channel_qos(int c, const DdsOptions& o, bool reader) {
   dds_qos_t* qos = dds_create_qos();
-  if (c == static_cast<int>(Channel::kOutput) && realtime_outputs) {
+  const bool output = c == static_cast<int>(Channel::kOutput);
+  if (output && o.output_deadline > 0.0) dds_qset_deadline(qos, static_cast<dds_duration_t>(o.output_deadline * 1e9));
+  if (output && o.output_liveliness_lease > 0.0) {
+    dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(o.output_liveliness_lease * 1e9));
+  }
+  if (output && o.realtime_outputs) {
     dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, reader ? kRealtimeOutputDepth : 1);
   } else if (c == static_cast<int>(Channel::kControl)) {
@@ -133,6 +138,7 @@ struct DdsTransport::Entities {
   dds_entity_t waitset = 0;
   std::array<dds_entity_t, kChannelCount> writers{};
   std::array<std::vector<dds_entity_t>, kChannelCount> readers;  ///< outputs: one per sender
+  std::vector<SenderStatus> senders;  ///< per output reader: the last status read
 };
 
 DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>()) {
@@ -166,7 +172,7 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
       if (o.write[c]) {
         const dds_entity_t topic =
             topic_named(output ? "output_" + std::to_string(o.output_sender) : channel_name(c));
-        dds_qos_t* qos = channel_qos(c, o.realtime_outputs, false);
+        dds_qos_t* qos = channel_qos(c, o, false);
         e_->writers[c] = dds_create_writer(e_->participant, topic, qos, nullptr);
         dds_delete_qos(qos);
         check(e_->writers[c], "create_writer");
@@ -179,7 +185,7 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
         names.push_back(channel_name(c));
       }
       for (const std::string& name : names) {
-        dds_qos_t* qos = channel_qos(c, o.realtime_outputs, true);
+        dds_qos_t* qos = channel_qos(c, o, true);
         const dds_entity_t reader = dds_create_reader(e_->participant, topic_named(name), qos, nullptr);
         dds_delete_qos(qos);
         check(reader, "create_reader");
@@ -204,6 +210,8 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
     throw;
   }
   if (security_log) security_log->pass_on();
+  // Not alive until a writer is matched and asserts its liveliness.
+  e_->senders.assign(e_->readers[static_cast<int>(Channel::kOutput)].size(), SenderStatus{false, 0, 0});
 }
 
 DdsTransport::~DdsTransport() {
@@ -269,6 +277,20 @@ int DdsTransport::matched_writers(Channel channel) const {
     total += static_cast<int>(status.current_count);
   }
   return total;
+}
+
+SenderStatus DdsTransport::sender_status(std::size_t subscription) {
+  const dds_entity_t reader = e_->readers[static_cast<int>(Channel::kOutput)].at(subscription);
+  SenderStatus& s = e_->senders[subscription];
+  dds_liveliness_changed_status_t liveliness;
+  check(dds_get_liveliness_changed_status(reader, &liveliness), "get_liveliness_changed_status");
+  const bool alive = liveliness.alive_count > 0;
+  if (s.alive && !alive) ++s.liveliness_lost;
+  s.alive = alive;
+  dds_requested_deadline_missed_status_t deadline;
+  check(dds_get_requested_deadline_missed_status(reader, &deadline), "get_requested_deadline_missed_status");
+  s.deadline_missed = static_cast<long>(deadline.total_count);
+  return s;
 }
 
 QosSummary DdsTransport::qos(Channel channel, bool reader) const {

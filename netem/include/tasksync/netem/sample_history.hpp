@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -36,25 +37,38 @@ class SampleHistory {
   }
 
   /// Value at time t: linear interpolation between the two samples around t, the oldest sample
-  /// before it (the paper's r_j(0) for t < 0) and the newest after it. Must not be empty.
-  /// @param clamped set to true when t lies outside the kept range (optional).
-  Value at(double t, bool* clamped = nullptr) const {
+  /// before it (the paper's r_j(0) for t < 0) and the newest after it (held). Across a gap longer
+  /// than `max_gap` (samples lost, a sender gone) the sample before the gap holds: values that
+  /// never existed are not made up. Must not be empty.
+  /// @param stands_for set to the time the value stands for: t, or the held sample's (optional).
+  Value at(double t, double max_gap = std::numeric_limits<double>::infinity(), double* stands_for = nullptr) const {
     assert(!empty());
-    const bool before = t < time(0);
-    const bool after = t > time(size_ - 1);
-    if (clamped) *clamped = before || after;
-    if (before) return value(0);
-    if (after) return value(size_ - 1);
-    // First index whose time is >= t, found by binary search over the logical order.
-    std::size_t lo = 0, hi = size_ - 1;
-    while (lo < hi) {
-      const std::size_t mid = (lo + hi) / 2;
-      if (time(mid) < t) lo = mid + 1; else hi = mid;
+    double held = t;
+    Value out;
+    if (t < time(0)) {
+      held = time(0);
+      out = value(0);
+    } else if (t >= time(size_ - 1)) {
+      held = time(size_ - 1);
+      out = value(size_ - 1);
+    } else {
+      // First index whose time is > t, found by binary search over the logical order.
+      std::size_t lo = 0, hi = size_ - 1;
+      while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (time(mid) <= t) lo = mid + 1; else hi = mid;
+      }
+      const double t0 = time(lo - 1), t1 = time(lo);
+      if (t == t0 || t1 - t0 > max_gap) {
+        held = t0;
+        out = value(lo - 1);
+      } else {
+        const double w = (t - t0) / (t1 - t0);
+        out = value(lo - 1) + (value(lo) - value(lo - 1)) * w;
+      }
     }
-    if (lo == 0 || time(lo) == t) return value(lo);
-    const double t0 = time(lo - 1), t1 = time(lo);
-    const double w = (t - t0) / (t1 - t0);
-    return value(lo - 1) + (value(lo) - value(lo - 1)) * w;
+    if (stands_for) *stands_for = held;
+    return out;
   }
 
   /// Send time of the i-th oldest kept sample.

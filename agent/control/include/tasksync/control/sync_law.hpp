@@ -18,7 +18,9 @@ enum class SyncLaw {
 struct NeighbourOutput {
   VecX r;                ///< r_j(t - T_ji(t)) [m/s], size m
   double d_squared = 1;  ///< d_ji^2 of eq. 24 (used by eq. 25 only)
-  bool present = true;   ///< false while nothing has arrived from j: the link is left out
+  /// The edge's share in [0, 1] (docs/reliability.md): 0 while nothing has arrived from j or
+  /// while j is dropped, fading between; it scales the edge's whole term.
+  double weight = 1.0;
 };
 
 /// tau_i [m/s * Ks units], size m. No allocation.

@@ -23,7 +23,9 @@ struct Codec {
 
 /// The longest encoding of an AgentOutput of task dimension m: 41 + 16 m bytes (every varint at
 /// its longest, r and X packed).
-constexpr std::size_t max_output_bytes(int task_dim) { return 41 + 16 * static_cast<std::size_t>(task_dim); }
+constexpr std::size_t max_output_bytes(int task_dim) {
+  return 41 + 16 * static_cast<std::size_t>(task_dim) + 2 + 5 * static_cast<std::size_t>(kMaxIncomingLinks);
+}
 
 std::span<const std::uint8_t> encode_output(const OutputSample& sample, std::int64_t wall_send_ns, Codec& codec);
 
@@ -42,6 +44,10 @@ bool decode_step(const wire::StepTelemetry& message, const Scenario& scenario, t
 
 std::vector<std::uint8_t> encode_control(const RunControl& control);
 bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control);
+
+/// A link's failure-handling account, to and from its wire form (the DDS counts stay on the wire).
+void put_health(const LinkHealthSummary& health, wire::LinkHealth& out);
+LinkHealthSummary get_health(const wire::LinkHealth& health);
 
 /// The scenario index of agent `id`, or -1.
 int agent_index(const Scenario& scenario, std::uint32_t id);

@@ -18,6 +18,9 @@ struct AgentSample {
   VecX x;          ///< end-effector X [m]
   VecQ q;          ///< joints [rad]
   double det_jjt;  ///< det(J J^T)
+  /// False for a step the agent's telemetry never reached the coordinator (the agent was down):
+  /// the metrics skip it, and count it in `missing_steps`.
+  bool present = true;
 };
 
 /// Sample counts of one directed link.
@@ -26,6 +29,14 @@ struct LinkCounts {
   long reordered = 0;  ///< released after a sample sent later than it
   /// Dropped by input validation before use, by reason (summary.json: `invalid` is the total).
   RejectCounts<SampleReject> invalid;
+};
+
+/// A link's failure handling (LinkHealth) over the run: counts, time dropped, the first events.
+struct LinkHealthSummary {
+  long deadline_missed = 0, recovered = 0, dropped = 0, readmitted = 0;
+  double dropped_seconds = 0.0;
+  std::vector<LinkEvent> events;  ///< the first LinkHealth::kMaxEvents
+  long events_total = 0;
 };
 
 /// What the receiver measured on one directed link over the run.
@@ -37,6 +48,7 @@ struct LinkResult {
   /// T^, the age of what the sync law used [s], its largest rate dT^/dt, and steps with nothing.
   double effective_p50 = -1, effective_max = -1, effective_rate_max = 0;
   long gaps = 0;
+  LinkHealthSummary health;
 };
 
 class RunMetrics {
@@ -74,6 +86,7 @@ class RunMetrics {
     double det_initial = 0, det_final = 0;  // tracking_final doubles as the live value
     VecQ q_final;
     bool started = false;
+    long missing_steps = 0;
   };
   struct PairTrack {
     int a = 0, b = 0;  ///< agent indices

@@ -13,6 +13,7 @@
 
 #include "tasksync/netem/jitter_buffer.hpp"
 #include "tasksync/netem/link_model.hpp"
+#include "tasksync/runtime/link_health.hpp"
 #include "tasksync/runtime/plant_spec.hpp"
 
 namespace tasksync {
@@ -56,6 +57,8 @@ struct Scenario {
   /// DDS Security material (deploy/security/generate.sh, docs/security.md) for `run`, `agent`
   /// and `coordinator`; empty: plain DDS. Relative paths in the file are from its directory.
   std::string security_dir;
+  /// What an agent does when a neighbour falls silent (docs/reliability.md).
+  FailurePolicy failure;
   std::vector<std::string> warnings;  ///< accepted but questionable choices (printed by `check`)
 
   /// Control steps after t = 0: t_k = k dt for k = 0..steps().

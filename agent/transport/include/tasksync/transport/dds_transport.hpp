@@ -48,6 +48,10 @@ struct DdsOptions {
   /// subscribes to.
   std::uint32_t output_sender = 0;
   std::vector<std::uint32_t> output_subscriptions;
+  /// Failure detection on the output topics (docs/reliability.md), in seconds; 0: DDS's default
+  /// (none). The deadline is offered by writers and requested by readers alike.
+  double output_deadline = 0.0;
+  double output_liveliness_lease = 0.0;  ///< AUTOMATIC liveliness lease
   /// Authentication, access control and encryption with these files; none: plain DDS. One
   /// secured identity per process: Cyclone's access control keeps the first one per domain.
   std::optional<DdsSecurity> security;
@@ -85,6 +89,7 @@ class DdsTransport final : public Transport {
   void wait(std::chrono::milliseconds timeout) override;
   int matched_readers(Channel channel) const override;
   int matched_writers(Channel channel) const override;
+  SenderStatus sender_status(std::size_t subscription) override;
   /// QoS of this process's writer (or reader) on `channel`; @throws if it has none.
   QosSummary qos(Channel channel, bool reader) const;
 

@@ -34,6 +34,7 @@ class MemoryTransport final : public Transport {
   void wait(std::chrono::milliseconds) override {}
   int matched_readers(Channel) const override;
   int matched_writers(Channel) const override;
+  SenderStatus sender_status(std::size_t) override { return {}; }
 
  private:
   struct Message {

@@ -4,6 +4,7 @@
 // bus serves unit tests (memory_transport.hpp).
 
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -15,6 +16,13 @@ enum class Channel {
   kControl = 2,    ///< RunControl: READY / START / STOP
 };
 inline constexpr int kChannelCount = 3;
+
+/// What the middleware says of one subscribed output sender (docs/reliability.md).
+struct SenderStatus {
+  bool alive = true;          ///< a matched writer of the sender asserts its liveliness
+  long deadline_missed = 0;   ///< requested-deadline-missed events so far
+  long liveliness_lost = 0;   ///< alive -> not-alive transitions so far
+};
 
 /// Receives the messages of one take() call.
 class Sink {
@@ -38,6 +46,9 @@ class Transport {
   /// what it reads.
   virtual int matched_readers(Channel channel) const = 0;
   virtual int matched_writers(Channel channel) const = 0;
+  /// The middleware's view of the sender of the `subscription`-th output subscription; always
+  /// alive where there is no middleware (in memory).
+  virtual SenderStatus sender_status(std::size_t subscription) = 0;
 };
 
 }  // namespace tasksync::transport
