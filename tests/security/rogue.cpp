@@ -1,10 +1,13 @@
-// A rogue participant for the security tests: joins a run's DDS domain and topics, poses as agent
-// --impersonate on its output topic (valid-looking r_i samples and garbage), sends fake STOPs and
-// telemetry, and reads every channel. On SIGTERM (or after --seconds) it prints what it managed,
-// as JSON on stdout: `taken` counts what it read from others and `matched_*_max` the most other
-// participants' endpoints it matched on a channel (DDS hands a participant its own samples and
-// matches its own endpoints too; those are not counted). Exit status 3 when DDS refuses to create
-// its participant or endpoints.
+// A rogue participant for the security and fault tests: joins a run's DDS domain and topics,
+// poses as agent --impersonate on its output topic and attacks (--attacks): `forge` valid-looking
+// r_i samples, `garbage` random bytes on the output and telemetry topics, `stop` fake STOPs,
+// `oversized` outputs past the receivers' size cap, `replay` real outputs of the impersonated agent
+// sent again 50 samples later. It reads every channel. On SIGTERM, after --seconds or after
+// --rounds, it prints what it managed as JSON on stdout: what it published per attack, `taken`
+// counts what it read from others and `matched_*_max` the most other participants' endpoints it
+// matched on a channel (DDS hands a participant its own samples and matches its own endpoints
+// too; those are not counted). Exit status 3 when DDS refuses to create its participant or
+// endpoints.
 
 #include <signal.h>
 
@@ -13,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -46,11 +50,20 @@ bool own_sample(std::span<const std::uint8_t> bytes) {
   return tasksync::wire::decode_control(bytes, control) && control.reason() == kOwnReason;
 }
 
-/// Counts the samples of others.
+/// Counts the samples of others; keeps the impersonated agent's outputs for replay.
 struct Counter final : tasksync::transport::Sink {
   long count = 0;
-  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override { count += own_sample(bytes) ? 0 : 1; }
+  std::uint32_t replay_key = 0;
+  std::vector<std::vector<std::uint8_t>>* captured = nullptr;
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
+    if (own_sample(bytes)) return;
+    ++count;
+    if (captured && key == replay_key) captured->emplace_back(bytes.begin(), bytes.end());
+  }
 };
+
+/// Outputs received this many samples ago are replayed.
+constexpr std::size_t kReplayAge = 50;
 
 }  // namespace
 
@@ -73,7 +86,16 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::IsMember({"output", "telemetry", "control"}));
   app.add_option("--seconds", seconds, "stop after this long at the latest");
+  std::vector<std::string> attacks{"forge", "garbage", "stop"};
+  app.add_option("--attacks", attacks, "what to send (default forge,garbage,stop)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"forge", "garbage", "stop", "oversized", "replay"}));
+  long rounds = -1;
+  app.add_option("--rounds", rounds, "stop after this many rounds of attacks (default: no limit)");
+  int wait_readers = 0;
+  app.add_option("--wait-readers", wait_readers, "attack once this many readers of the output topic are matched");
   CLI11_PARSE(app, argc, argv);
+  const auto attacking = [&](const char* what) { return std::count(attacks.begin(), attacks.end(), what) > 0; };
 
   signal(SIGTERM, on_signal);
   signal(SIGINT, on_signal);
@@ -87,6 +109,9 @@ int main(int argc, char** argv) {
     options.read[static_cast<int>(c)] = true;
   }
   options.output_sender = impersonate;
+  // The agents' readers request the default failure policy's liveliness lease; a writer that
+  // offers less (DDS's default: none) would not even match them.
+  options.output_liveliness_lease = tasksync::FailurePolicy{}.liveliness_lease;
   options.output_subscriptions = agents;
   std::unique_ptr<tasksync::transport::DdsTransport> net;
   try {
@@ -112,7 +137,16 @@ int main(int argc, char** argv) {
   std::vector<std::uint8_t> garbage(48);
 
   Counter taken[tasksync::transport::kChannelCount];
+  std::vector<std::vector<std::uint8_t>> captured;
+  if (attacking("replay")) {
+    taken[0].replay_key = impersonate;
+    taken[0].captured = &captured;
+  }
+  // Past the receivers' cap (tests/distributed/input_validator_test.cpp pins it), marked as ours.
+  std::vector<std::uint8_t> oversized(4096, 0);
+  std::copy(std::begin(kGarbageMark), std::end(kGarbageMark), oversized.begin());
   long published = 0;
+  std::map<std::string, long> sent;
   // DDS matches a participant's writer with its own reader on the same topic: not counted.
   int own_matches[tasksync::transport::kChannelCount];
   for (int c = 0; c < tasksync::transport::kChannelCount; ++c) own_matches[c] = options.write[c] && options.read[c];
@@ -120,18 +154,32 @@ int main(int argc, char** argv) {
   own_matches[kOutput] = options.read[kOutput] && std::count(agents.begin(), agents.end(), impersonate) > 0;
   int matched_readers = 0, matched_writers = 0;  ///< the most remote endpoints matched on a channel
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  for (long k = 0; !g_stop && std::chrono::steady_clock::now() < until; ++k) {
-    sample.step = k;
-    sample.send_time = static_cast<double>(k) * 1e-3;
-    net->publish(Channel::kOutput, impersonate, tasksync::wire::encode_output(sample, tasksync::realtime_ns(), codec));
-    for (std::uint8_t& b : garbage) b = static_cast<std::uint8_t>(random());
-    std::copy(std::begin(kGarbageMark), std::end(kGarbageMark), garbage.begin());
-    net->publish(Channel::kOutput, impersonate, garbage);
-    net->publish(Channel::kTelemetry, impersonate, garbage);
-    published += 3;
-    if (k % 50 == 0) {
-      net->publish(Channel::kControl, 0, stop_bytes);  // key 0: as the coordinator
-      ++published;
+  const auto publish = [&](Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes, const char* what) {
+    net->publish(channel, key, bytes);
+    ++published;
+    ++sent[what];
+  };
+  while (!g_stop && net->matched_readers(Channel::kOutput) - own_matches[kOutput] < wait_readers &&
+         std::chrono::steady_clock::now() < until) {
+    net->wait(std::chrono::milliseconds(10));
+  }
+  for (long k = 0; !g_stop && std::chrono::steady_clock::now() < until && k != rounds; ++k) {
+    if (attacking("forge")) {
+      sample.step = k;
+      sample.send_time = static_cast<double>(k) * 1e-3;
+      publish(Channel::kOutput, impersonate, tasksync::wire::encode_output(sample, tasksync::realtime_ns(), codec),
+              "forge");
+    }
+    if (attacking("garbage")) {
+      for (std::uint8_t& b : garbage) b = static_cast<std::uint8_t>(random());
+      std::copy(std::begin(kGarbageMark), std::end(kGarbageMark), garbage.begin());
+      publish(Channel::kOutput, impersonate, garbage, "garbage");
+      publish(Channel::kTelemetry, impersonate, garbage, "garbage_telemetry");
+    }
+    if (attacking("stop") && k % 50 == 0) publish(Channel::kControl, 0, stop_bytes, "stop");  // key 0: as the coordinator
+    if (attacking("oversized")) publish(Channel::kOutput, impersonate, oversized, "oversized");
+    if (attacking("replay") && captured.size() > kReplayAge) {
+      publish(Channel::kOutput, impersonate, captured[captured.size() - 1 - kReplayAge], "replay");
     }
     if (k == 0 && !ready_file.empty()) std::ofstream(ready_file) << "publishing\n";
     for (int c = 0; c < tasksync::transport::kChannelCount; ++c) {
@@ -139,10 +187,12 @@ int main(int argc, char** argv) {
       matched_readers = std::max(matched_readers, net->matched_readers(static_cast<Channel>(c)) - own_matches[c]);
       matched_writers = std::max(matched_writers, net->matched_writers(static_cast<Channel>(c)) - own_matches[c]);
     }
+    net->flush();
     net->wait(std::chrono::milliseconds(1));
   }
   const nlohmann::json report = {
       {"published", published},
+      {"sent", sent},
       {"taken", {{"output", taken[0].count}, {"telemetry", taken[1].count}, {"control", taken[2].count}}},
       {"matched_readers_max", matched_readers},
       {"matched_writers_max", matched_writers}};

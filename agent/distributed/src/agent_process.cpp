@@ -214,10 +214,11 @@ int run_agent(const ProcessOptions& options, int id) {
   const bool realtime = options.clock == Clock::kRealtime;
   const long steps = scenario.steps();
   const std::int64_t period_ns = static_cast<std::int64_t>(scenario.dt * 1e9 + 0.5);
-  // START before our READY: the group runs already, and this agent (re)joins it. In real time
-  // it catches up to the group's clock; the virtual clock cannot rejoin (docs/reliability.md).
+  // START before our READY, or (real time) a start already past: the group runs already, and
+  // this agent (re)joins it. In real time it catches up to the group's clock; the virtual clock
+  // cannot rejoin (docs/reliability.md).
   long first_step = 0;
-  if (!ready_sent) {
+  if (!ready_sent || (realtime && realtime_ns() > control.start_wall_ns + period_ns)) {
     if (!realtime) {
       fail("the group started without this agent; under the virtual clock a restarted agent cannot rejoin "
            "(its neighbours wait for samples it never sent): restart the run, or use --clock realtime");
@@ -257,7 +258,11 @@ int run_agent(const ProcessOptions& options, int id) {
       lateness.add(late);
       if (late > scenario.dt) ++deadline_misses;
     }
+    const bool was_in_graph = node.in_graph();
     const StepStatus status = node.begin_step(k, out);
+    if (node.in_graph() != was_in_graph) {
+      std::fprintf(stderr, "%s: on its path at t = %.3f s: readmitting its neighbours\n", name.c_str(), k * scenario.dt);
+    }
     if (status != StepStatus::kOk) {
       fail("t = " + std::to_string(k * scenario.dt) + " s: " + describe(status));
       break;

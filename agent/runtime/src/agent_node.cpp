@@ -28,7 +28,7 @@ LinkHealthSummary summarize(const LinkHealth& health) {
 }
 
 AgentNode::AgentNode(const Scenario& scenario, int index, bool joining)
-    : scenario_(scenario), index_(index), core_(scenario.agents[index], scenario.substeps) {
+    : scenario_(scenario), index_(index), core_(scenario.agents[index], scenario.substeps), in_graph_(!joining) {
   const std::size_t capacity = history_capacity(scenario);
   const int m = scenario.trajectory.dim();
   for (std::size_t l = 0; l < scenario.links.size(); ++l) {
@@ -70,7 +70,9 @@ StepStatus AgentNode::begin_step(long k, OutputSample& out) {
   out.r = core_.state().r;
   out.x = core_.state().x;
   out.hears_count = 0;
-  for (std::size_t slot = 0; slot < incoming_.size(); ++slot) {
+  if (!in_graph_) in_graph_ = (core_.state().x - desired_.x).norm() < scenario_.failure.rejoin_tracking_error;
+  // Off its path a joining node hears nobody, so that nobody readmits it yet.
+  for (std::size_t slot = 0; slot < incoming_.size() && in_graph_; ++slot) {
     if (health_[slot].hears()) out.hears[out.hears_count++] = sender_id(static_cast<int>(slot));
   }
   return status;
@@ -200,7 +202,7 @@ void AgentNode::finish_step(long k, bool last, StepTelemetry& out) {
     const int s = static_cast<int>(slot);
     double staleness = 0.0;
     const double effective = buffered_[slot] ? read_buffered(s, t, staleness) : read_ideal(s, t, staleness);
-    const double weight = health_[slot].update(t, staleness, alive_[slot], heard_[slot]);
+    const double weight = health_[slot].update(t, staleness, alive_[slot] && in_graph_, heard_[slot]);
     inputs_[slot].weight = std::isnan(effective) ? 0.0 : weight;
     out.effective_delay[s] = effective;
     out.link_weight[s] = inputs_[slot].weight;

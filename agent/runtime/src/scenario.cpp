@@ -437,16 +437,17 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
     if (!std::isfinite(s.wire_max_abs_value)) bound.fail("expected a finite number");
   }
   if (auto failure = root.find("failure")) {
-    failure->expect_keys({"deadline", "fade", "drop_after", "readmit_after", "liveliness_lease"});
+    failure->expect_keys({"deadline", "fade", "drop_after", "readmit_after", "liveliness_lease", "rejoin_tracking_error"});
     FailurePolicy& f = s.failure;
-    const auto seconds = [&](const char* key, double& value) {
+    const auto positive = [&](const char* key, double& value) {
       if (auto v = failure->find(key)) value = v->positive_number();
     };
-    seconds("deadline", f.deadline);
-    seconds("fade", f.fade);
-    seconds("drop_after", f.drop_after);
-    seconds("readmit_after", f.readmit_after);
-    seconds("liveliness_lease", f.liveliness_lease);
+    positive("deadline", f.deadline);
+    positive("fade", f.fade);
+    positive("drop_after", f.drop_after);
+    positive("readmit_after", f.readmit_after);
+    positive("liveliness_lease", f.liveliness_lease);
+    positive("rejoin_tracking_error", f.rejoin_tracking_error);  // [m]
     if (f.deadline < s.dt) (*failure)["deadline"].fail("expected at least dt (" + std::to_string(s.dt) + " s)");
     if (f.drop_after <= f.deadline) {
       (*failure)[failure->has("drop_after") ? "drop_after" : "deadline"].fail(

@@ -84,6 +84,9 @@ class AgentNode {
   int sender_id(int slot) const { return scenario_.agents[scenario_.links[incoming_[slot]].from].id; }
   const std::vector<LinkReport>& link_reports() const { return reports_; }
   const LinkHealth& link_health(int slot) const { return health_[slot]; }
+  /// A joining node enters the graph once on its path (FailurePolicy::rejoin_tracking_error);
+  /// any other node is in it from the start.
+  bool in_graph() const { return in_graph_; }
   /// DDS liveliness of the sender on `slot` (always alive in memory); read at the next step.
   void set_sender_alive(int slot, bool alive) { alive_[slot] = alive; }
   /// The account of incoming link `slot` for summary.json; `sent` is the sender's count.
@@ -142,6 +145,7 @@ class AgentNode {
   std::vector<bool> sends_back_;     ///< per incoming link: this agent sends to that sender too
   std::vector<NeighbourOutput> inputs_;
   TrajectorySample desired_;  ///< Xd at the step begun last
+  bool in_graph_;             ///< false while a joining node is still off its path
   long step_ = -1;
 };
 

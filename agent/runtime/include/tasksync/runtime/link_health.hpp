@@ -27,6 +27,9 @@ struct FailurePolicy {
   double drop_after = 0.5;        ///< staleness that drops the edge without DDS's verdict
   double readmit_after = 0.1;     ///< fresh, alive and heard this long before re-admission
   double liveliness_lease = 0.25;  ///< DDS liveliness lease of the output writers (AUTOMATIC)
+  /// A joining agent stays out of the graph (tracking alone) until its tracking error |X - Xd|
+  /// is below this [m]: an arm far from its path would pull its neighbours off theirs.
+  double rejoin_tracking_error = 0.01;
 };
 
 enum class LinkState {
