@@ -4,6 +4,8 @@ bounded in time, each printing its figures. Exit 0 when every criterion holds, 1
 that fails.
 
   fault_test.py kill-restart TASKSYNC       kill -9 one of 8 agents mid-run, restart it 2 s later
+  fault_test.py coordinator-restart TASKSYNC
+                                            kill -9 the coordinator mid-run, start a new one 2 s later
   fault_test.py partition TASKSYNC          link 1-2 down for 3 s (deploy/scenarios/fault-partition-link.yaml)
   fault_test.py split-ring TASKSYNC         the ring split in two for 3 s (fault-split-ring.yaml)
   fault_test.py rogue TASKSYNC ROGUE        garbage, oversized and replayed outputs from a rogue process
@@ -126,44 +128,68 @@ def wait_for_line(path, pattern, timeout):
     return None
 
 
+class Group:
+    """A run's pieces started by hand (as on a LAN), each process logging to DIR/NAME.log."""
+
+    def __init__(self, tasksync, out, common, agent_ids):
+        self.tasksync, self.out, self.common, self.logs = tasksync, out, common, {}
+        self.coordinator = self.start("coordinator", ["coordinator", "--out", out])
+        self.agents = {i: self.start(f"agent-{i}", ["agent", "--id", str(i)]) for i in agent_ids}
+
+    def start(self, name, args):
+        self.logs[name] = os.path.join(self.out, f"{name}.log")
+        return subprocess.Popen([self.tasksync, args[0]] + self.common + args[1:], stdout=subprocess.DEVNULL,
+                                stderr=open(self.logs[name], "a"))
+
+    def start_wall_time(self):
+        """The coordinator's START [s of CLOCK_REALTIME] (the time it was read, under the virtual clock)."""
+        m = wait_for_line(self.logs["coordinator"], r"START(: t = 0)?.* at wall time ([0-9.]+) s", 60)
+        expect(m is not None, "no START from the coordinator within 60 s")
+        return None if m is None else float(m.group(2)) if m.group(1) else time.time()
+
+    def wait(self, timeout):
+        """The coordinator's exit status, after every agent has exited too."""
+        status = self.coordinator.wait(timeout=timeout)
+        for a in self.agents.values():
+            a.wait(timeout=30)
+        return status
+
+    def kill_all(self):
+        for p in [self.coordinator] + list(self.agents.values()):
+            if p.poll() is None:
+                p.kill()
+
+    def log(self, name):
+        return open(self.logs[name]).read()
+
+    def check_exits(self, status):
+        expect(status == 0, f"the coordinator exited with {status}: {self.log('coordinator')[-2000:]}")
+        for i, a in self.agents.items():
+            expect(a.returncode == 0, f"agent {i} exited with {a.returncode}: {self.log(f'agent-{i}')[-1000:]}")
+
+
 def kill_restart(tasksync):
     out = tempfile.mkdtemp(prefix="tasksync-fault-")
     file = scenario("fault-ring8.yaml")
-    run_id = f"fk{os.getpid()}"
-    common = [file, "--run-id", run_id, "--clock", "realtime", "--timeout", "60"]
-    logs = {}
-
-    def start(name, args):
-        logs[name] = os.path.join(out, f"{name}.log")
-        return subprocess.Popen([tasksync] + args, stdout=subprocess.DEVNULL, stderr=open(logs[name], "a"))
-
-    coordinator = start("coordinator", ["coordinator"] + common + ["--out", out])
-    agents = {i: start(f"agent-{i}", ["agent"] + common + ["--id", str(i)]) for i in range(1, 9)}
+    group = Group(tasksync, out, [file, "--run-id", f"fk{os.getpid()}", "--clock", "realtime", "--timeout", "60"],
+                  range(1, 9))
     try:
-        m = wait_for_line(logs["coordinator"], r"START: t = 0 at wall time ([0-9.]+) s", 60)
-        expect(m is not None, "no START from the coordinator within 60 s")
-        if m is None:
+        t0 = group.start_wall_time()
+        if t0 is None:
             return
-        t0 = float(m.group(1))
         time.sleep(max(0.0, t0 + KILL_AT - time.time()))
-        agents[KILLED].send_signal(signal.SIGKILL)
+        group.agents[KILLED].send_signal(signal.SIGKILL)
         killed_at = time.time() - t0
-        agents[KILLED].wait()
+        group.agents[KILLED].wait()
         time.sleep(max(0.0, t0 + RESTART_AT - time.time()))
-        agents[KILLED] = start(f"agent-{KILLED}", ["agent"] + common + ["--id", str(KILLED)])
+        group.agents[KILLED] = group.start(f"agent-{KILLED}", ["agent", "--id", str(KILLED)])
         restarted_at = time.time() - t0
-        status = coordinator.wait(timeout=90)
-        for a in agents.values():
-            a.wait(timeout=30)
+        status = group.wait(90)
     finally:
-        for p in [coordinator] + list(agents.values()):
-            if p.poll() is None:
-                p.kill()
+        group.kill_all()
     print(f"kill -9 agent {KILLED} at t = {killed_at:.3f} s, restarted at t = {restarted_at:.3f} s")
-    expect(status == 0, f"coordinator exited with {status}: {open(logs['coordinator']).read()[-2000:]}")
-    for i, a in agents.items():
-        expect(a.returncode == 0, f"agent {i} exited with {a.returncode}: {open(logs[f'agent-{i}']).read()[-1000:]}")
-    expect(wait_for_line(logs[f"agent-{KILLED}"], r"joining the running group", 1) is not None,
+    group.check_exits(status)
+    expect(wait_for_line(group.logs[f"agent-{KILLED}"], r"joining the running group", 1) is not None,
            "the restarted agent did not say it joined the running group")
     s = load_summary(out)
     expect(s["status"] == "ok", f"status {s['status']}: {s.get('error')}")
@@ -209,6 +235,60 @@ def kill_restart(tasksync):
         print(f"  every pair below 1 cm again {settled - restarted_at:.2f} s after the restart (t = {settled:.2f} s)")
     worst_loop = max(l["lateness_p99"] for l in s["loop"].values())
     print(f"  loop lateness p99, worst agent: {worst_loop * 1e6:.0f} us")
+
+
+# --- kill -9 the coordinator, restart it -------------------------------------------------------
+
+def coordinator_restart(tasksync, clock):
+    """Real time: kill at t = 6 s, restart at 8 s. Virtual: the same a second and a half of wall
+    time into a 120 s run, whose rows after the restart must then equal sim's, byte for byte."""
+    out, out2 = tempfile.mkdtemp(prefix="tasksync-fault-"), tempfile.mkdtemp(prefix="tasksync-fault-")
+    file = scenario("paper-sim-delay25.yaml")
+    sets = ["--set", "duration=120"] if clock == "virtual" else []
+    group = Group(tasksync, out, [file, "--run-id", f"fc{clock[0]}{os.getpid()}", "--clock", clock, "--timeout", "60"]
+                  + sets, range(1, 5))
+    kill_at, restart_at = (6.0, 8.0) if clock == "realtime" else (1.5, 2.5)
+    try:
+        t0 = group.start_wall_time()
+        if t0 is None:
+            return
+        time.sleep(max(0.0, t0 + kill_at - time.time()))
+        group.coordinator.send_signal(signal.SIGKILL)
+        group.coordinator.wait()
+        time.sleep(max(0.0, t0 + restart_at - time.time()))
+        group.coordinator = group.start("coordinator-2", ["coordinator", "--out", out2])
+        group.logs["coordinator"] = group.logs["coordinator-2"]
+        status = group.wait(180)
+    finally:
+        group.kill_all()
+    print(f"{clock} clock: kill -9 the coordinator {kill_at} s after START, a new one {restart_at} s after")
+    group.check_exits(status)
+    expect(wait_for_line(group.logs["coordinator-2"], r"resuming", 1) is not None, "the new coordinator did not resume")
+    s = load_summary(out2)
+    expect(s["status"] == "ok", f"status {s['status']}: {s.get('error')}")
+    gap = s["coordinator_gap"]
+    expect(gap is not None and gap[0] == 0.0, f"coordinator_gap {gap}")
+    print(f"  the new coordinator recorded from t = {gap[1] + s['dt']:.3f} s: {s['steps']} steps; "
+          f"coordinator_gap {gap}; warnings {s['warnings']}")
+    if clock == "realtime":
+        check_bounded(s, 2e-2, 5e-2)
+        for id, loop in s["loop"].items():
+            print(f"  agent {id}: loop lateness p99 {loop['lateness_p99'] * 1e6:.0f} us, max "
+                  f"{loop['lateness_max'] * 1e3:.2f} ms, {loop['deadline_misses']} of {loop['steps']} periods late")
+            # Stated bound: fewer than 2 % of periods late (a clean run here: 0.015-0.4 %).
+            expect(loop["deadline_misses"] < 0.02 * loop["steps"], f"agent {id}: {loop['deadline_misses']} deadline misses")
+    else:
+        sim_dir = tempfile.mkdtemp(prefix="tasksync-fault-")
+        sim_status, _ = run_tasksync(tasksync, ["sim", file, "--out", sim_dir] + sets, timeout=180)
+        expect(sim_status == 0, "tasksync sim failed")
+        after = open(os.path.join(out2, "timeseries.csv")).read().splitlines()
+        sim_rows = open(os.path.join(sim_dir, "timeseries.csv")).read().splitlines()
+        expect(len(after) > 1000, f"only {len(after)} rows after the restart")
+        expect(after[0] == sim_rows[0], "the CSV headers differ")
+        first = sim_rows.index(after[1]) if after[1] in sim_rows else -1
+        expect(first > 0 and sim_rows[first:] == after[1:],
+               "the rows recorded after the restart differ from sim's: the arms were disturbed")
+        print(f"  {len(after) - 1} rows after the restart equal sim's rows from t = {after[1].split(',')[0]} s on")
 
 
 # --- partitions --------------------------------------------------------------------------------
@@ -360,6 +440,9 @@ def main():
     started = time.time()
     if mode == "kill-restart":
         kill_restart(tasksync)
+    elif mode == "coordinator-restart":
+        coordinator_restart(tasksync, "realtime")
+        coordinator_restart(tasksync, "virtual")
     elif mode == "partition":
         partition(tasksync, "fault-partition-link", [(1, 2)])
     elif mode == "split-ring":

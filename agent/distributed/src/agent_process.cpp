@@ -27,8 +27,6 @@ using transport::Channel;
 constexpr std::array<bool, transport::kChannelCount> kAgentWrites{true, true, true};
 constexpr std::array<bool, transport::kChannelCount> kAgentReads{true, false, true};
 constexpr std::int32_t kFifoPriority = 50;
-/// Steps of telemetry per DDS sample: 20 ms of delay to the coordinator's view, 20x fewer samples.
-constexpr int kTelemetryBatch = 20;
 /// A joining agent's first step is this far ahead of the group's clock: time to set up [ns].
 constexpr std::int64_t kJoinLeadNs = 20'000'000;
 /// The virtual clock gives up on a neighbour DDS has seen gone this long [s] (longer than any
@@ -235,6 +233,15 @@ int run_agent(const ProcessOptions& options, int id) {
   }
   AgentNode& node = *node_ptr;
   OutputSink outputs(scenario, node);
+  {
+    wire::RunControl running;
+    running.set_kind(wire::RunControl::RUNNING);
+    running.set_agent(id);
+    running.set_run_id(options.run_id);
+    running.set_start_wall_ns(realtime ? control.start_wall_ns : 0);
+    net.publish(Channel::kControl, id, wire::encode_control(running));
+    net.flush();
+  }
   netem::DelayStatistics lateness;
   long deadline_misses = 0;
   bool fifo = false;
@@ -247,6 +254,7 @@ int run_agent(const ProcessOptions& options, int id) {
   OutputSample out;
   StepTelemetry telemetry;
   long sent = 0;
+  long telemetry_unsent = 0;
   const std::size_t in_degree = node.incoming_links().size();
   std::vector<transport::SenderStatus> senders(in_degree);
   std::vector<double> lost_since(in_degree, -1.0);  ///< virtual clock: when liveliness went [s]
@@ -305,12 +313,14 @@ int run_agent(const ProcessOptions& options, int id) {
     if (!report.ok()) break;
     node.finish_step(k, k == steps, telemetry);
     wire::append_step(telemetry, codec);
-    if (wire::batch_size(codec) == kTelemetryBatch || k == steps) {
-      net.publish(Channel::kTelemetry, id, wire::encode_batch(codec));
+    if (wire::batch_size(codec) == wire::kStepsPerTelemetryBatch || k == steps) {
+      if (!net.publish(Channel::kTelemetry, id, wire::encode_batch(codec))) ++telemetry_unsent;
       net.flush();
     }
   }
-  if (wire::batch_size(codec) > 0) net.publish(Channel::kTelemetry, id, wire::encode_batch(codec));
+  if (wire::batch_size(codec) > 0 && !net.publish(Channel::kTelemetry, id, wire::encode_batch(codec))) {
+    ++telemetry_unsent;
+  }
   net.flush();
 
   // Take what the neighbours still send after our last step, so the link counts are complete:
@@ -361,7 +371,18 @@ int run_agent(const ProcessOptions& options, int id) {
     loop->set_lateness_max(lateness.max());
     loop->set_realtime_scheduling(fifo);
   }
-  net.publish(Channel::kTelemetry, id, wire::encode_report(report, codec));
+  report.set_telemetry_unsent(telemetry_unsent);
+  if (telemetry_unsent > 0) {
+    std::fprintf(stderr, "%s: %ld telemetry batches dropped: the coordinator did not take them in time\n", name.c_str(),
+                 telemetry_unsent);
+  }
+  // The report must arrive: retry while the coordinator's reader has no room.
+  give_up_at = deadline_of();
+  while (!net.publish(Channel::kTelemetry, id, wire::encode_report(report, codec)) && !interrupted &&
+         std::chrono::steady_clock::now() < give_up_at) {
+    net.wait(std::chrono::milliseconds(50));
+    io.poll();
+  }
   net.flush();
 
   // Linger until the coordinator says STOP, so reliable data is delivered before we leave.

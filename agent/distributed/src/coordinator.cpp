@@ -40,7 +40,7 @@ class TelemetrySink final : public transport::Sink {
   TelemetrySink(const Scenario& s, RunRecorder& recorder, bool realtime)
       : s_(s), recorder_(recorder), n_(s.agents.size()), capacity_(history_capacity(s)), slots_(capacity_ * n_),
         has_(capacity_ * n_, false), filled_(capacity_, 0), reports_(n_), incoming_(n_), last_heard_(n_),
-        gaps_(n_), lag_(realtime ? std::min<long>(static_cast<long>(capacity_) - 1, std::lround(1.0 / s.dt))
+        gaps_(n_), realtime_(realtime), lag_(realtime ? std::min<long>(static_cast<long>(capacity_) - 1, std::lround(1.0 / s.dt))
                                  : static_cast<long>(capacity_)) {
     effective_now.assign(s.links.size(), std::nan(""));
     for (std::size_t l = 0; l < s.links.size(); ++l) incoming_[s.links[l].to].push_back(static_cast<int>(l));
@@ -68,20 +68,26 @@ class TelemetrySink final : public transport::Sink {
     }
   }
 
+  /// A restarted coordinator: the first steps it hears of set where recording starts.
+  void resume() { resuming_ = true; }
+  /// The first step recorded after resume() (0 without).
+  long resumed_at() const { return resumed_at_; }
+
   /// Files one agent's step; records every step that is complete, in order.
   void file(const StepTelemetry& step) {
     if (step.status != StepStatus::kOk && failure.empty()) {
       failure = "agent " + std::to_string(step.agent) + ": " + describe(step.status);
     }
+    if (resuming_ && !resume_from(step)) return;
     if (step.step < next_step) {
-      ++dropped;
+      if (step.step >= resumed_at_) ++dropped;  // before: what a restarted coordinator chose not to record
       return;
     }
     const int agent = wire::agent_index(s_, step.agent);
     last_heard_[agent] = std::chrono::steady_clock::now();
     newest_ = std::max(newest_, step.step);
     // Steps that far behind cannot complete any more.
-    while (next_step + lag_ <= newest_) record_next();
+    while (!resuming_ && next_step + lag_ <= newest_) record_next();
     const std::size_t slot = (step.step % capacity_) * n_ + agent;
     if (has_[slot]) {
       ++dropped;  // a second copy of a step
@@ -93,7 +99,7 @@ class TelemetrySink final : public transport::Sink {
       effective_now[incoming_[agent][link]] = step.effective_delay[static_cast<int>(link)];
     }
     ++filled_[step.step % capacity_];
-    while (next_step <= newest_ && filled_[next_step % capacity_] == n_) record_next();
+    while (!resuming_ && next_step <= newest_ && filled_[next_step % capacity_] == n_) record_next();
   }
 
   /// Real time: when the steps have not advanced for `quiet`, the agents that the next step still
@@ -101,7 +107,7 @@ class TelemetrySink final : public transport::Sink {
   /// of the run without them.
   void record_without_silent(long total_steps, std::chrono::steady_clock::duration quiet) {
     const auto now = std::chrono::steady_clock::now();
-    if (next_step >= total_steps || next_step > newest_) return;
+    if (resuming_ || next_step >= total_steps || next_step > newest_) return;
     const std::size_t ring = (next_step % capacity_) * n_;
     for (std::size_t a = 0; a < n_; ++a) {
       const bool waited_for = !has_[ring + a];
@@ -138,6 +144,31 @@ class TelemetrySink final : public transport::Sink {
   std::vector<double> effective_now;  ///< per link: the newest T^ reported [s]
 
  private:
+  /// While resuming: notes where each agent is. Recording starts two telemetry batches past the
+  /// furthest first step heard, from where every agent's batches arrive whole; it is settled once
+  /// every agent has been heard from (or, in real time, kAgentLostAfter after the first). Returns
+  /// whether `step` is at or past that start.
+  bool resume_from(const StepTelemetry& step) {
+    const int agent = wire::agent_index(s_, step.agent);
+    const auto now = std::chrono::steady_clock::now();
+    if (first_heard_.empty()) {
+      first_heard_.assign(n_, -1);
+      resume_started_ = now;
+    }
+    if (first_heard_[agent] < 0) first_heard_[agent] = step.step;
+    const long furthest = *std::max_element(first_heard_.begin(), first_heard_.end());
+    const long start = std::min(s_.steps(), furthest + 2 * wire::kStepsPerTelemetryBatch);
+    for (; next_step < start; ++next_step) {  // what was kept of steps now before the start
+      const std::size_t ring = (next_step % capacity_) * n_;
+      std::fill(has_.begin() + static_cast<long>(ring), has_.begin() + static_cast<long>(ring + n_), false);
+      filled_[next_step % capacity_] = 0;
+    }
+    resumed_at_ = next_step;
+    const bool everyone = std::count(first_heard_.begin(), first_heard_.end(), -1) == 0;
+    if (everyone || (realtime_ && now - resume_started_ > kAgentLostAfter)) resuming_ = false;
+    return step.step >= next_step;
+  }
+
   /// Records next_step with whatever arrived; an agent missing from it enters its gap.
   void record_next() {
     const std::size_t ring = (next_step % capacity_) * n_;
@@ -172,7 +203,12 @@ class TelemetrySink final : public transport::Sink {
   std::vector<std::vector<int>> incoming_;  ///< per agent: its incoming link indices, in order
   std::vector<std::chrono::steady_clock::time_point> last_heard_;  ///< per agent: its newest telemetry
   std::vector<std::vector<std::pair<double, double>>> gaps_;
+  bool realtime_;
   long lag_;  ///< steps the newest may run ahead of the oldest incomplete one
+  bool resuming_ = false;
+  long resumed_at_ = 0;
+  std::vector<long> first_heard_;  ///< while resuming: per agent, the first step heard, or -1
+  std::chrono::steady_clock::time_point resume_started_;
   long newest_ = -1;
   wire::Codec codec_;
   StepTelemetry step_;
@@ -184,8 +220,12 @@ class ReadySink final : public transport::Sink {
       : s_(s), validator(s, run_id, realtime, "coordinator"), ready(s.agents.size()) {}
   void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
     wire::RunControl m;
-    if (!validator.check(key, bytes, m) || m.kind() != wire::RunControl::READY) return;
-    ready[wire::agent_index(s_, m.agent())] = true;  // a known agent: the validator checked
+    if (!validator.check(key, bytes, m)) return;
+    if (m.kind() == wire::RunControl::READY) ready[wire::agent_index(s_, m.agent())] = true;  // a known agent
+    if (m.kind() == wire::RunControl::RUNNING) {
+      running = true;
+      running_start_wall_ns = m.start_wall_ns();
+    }
   }
   std::string missing() const {
     std::string out;
@@ -201,6 +241,9 @@ class ReadySink final : public transport::Sink {
  public:
   wire::ControlValidator validator;
   std::vector<bool> ready;
+  /// An agent says the group runs already: this coordinator was restarted and resumes.
+  bool running = false;
+  std::int64_t running_start_wall_ns = 0;
 };
 
 void publish_control(transport::Transport& net, const std::string& run_id, wire::RunControl::Kind kind,
@@ -295,7 +338,7 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
 
   std::string failure;
   auto give_up_at = std::chrono::steady_clock::now() + options.timeout;
-  while (!ready.missing().empty() && !interrupted) {
+  while (!ready.missing().empty() && !ready.running && !interrupted) {
     net.wait(std::chrono::milliseconds(50));
     net.take(Channel::kControl, ready);
     io.poll();
@@ -306,7 +349,14 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   }
   std::vector<ClockEstimate> clocks(scenario.agents.size());
   std::int64_t start_wall_ns = 0;
-  if (failure.empty() && !interrupted) {
+  const bool resumed = ready.running;
+  if (resumed) {
+    // Restarted mid-run: no clock exchange, no START; collect from the next complete step on.
+    start_wall_ns = ready.running_start_wall_ns;
+    telemetry.resume();
+    std::fprintf(stderr, "coordinator: the group is running already (START at wall time %.6f s): resuming\n",
+                 static_cast<double>(start_wall_ns) * 1e-9);
+  } else if (failure.empty() && !interrupted) {
     std::vector<std::uint32_t> ids;
     for (const AgentSpec& a : scenario.agents) ids.push_back(static_cast<std::uint32_t>(a.id));
     clocks = probe_clocks(net, options.run_id, ids);
@@ -377,6 +427,8 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   nlohmann::json rejected_control = {{"coordinator", ready.validator.rejected().to_json()}};
   std::vector<LinkLatency> latency(scenario.links.size(), {NAN, NAN, NAN});  // NaN: no report
   std::vector<nlohmann::json> dds_health(scenario.links.size(), nlohmann::json::object());
+  nlohmann::json telemetry_unsent = nlohmann::json::object();
+  std::vector<std::string> warnings;
   for (const auto& report : telemetry.reports()) {
     if (!report) continue;
     for (const wire::LinkStats& l : report->links()) {
@@ -410,6 +462,11 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
                          {"dds_liveliness_lost", l.health().dds_liveliness_lost()}};
       }
     }
+    if (report->telemetry_unsent() > 0) {
+      warnings.push_back("agent " + std::to_string(report->agent()) + " dropped " +
+                         std::to_string(report->telemetry_unsent()) + " telemetry batches no coordinator took in time");
+    }
+    telemetry_unsent[std::to_string(report->agent())] = report->telemetry_unsent();
     if (report->has_loop()) {
       const wire::LoopStats& l = report->loop();
       loops[std::to_string(report->agent())] = {{"steps", l.steps()},
@@ -437,8 +494,8 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   if (!loops.empty()) run_keys["loop"] = loops;
   run_keys["rejected"] = {{"outputs_unattributed", rejected_outputs}, {"control", rejected_control}};
   if (options.clock == Clock::kRealtime && start_wall_ns > 0) run_keys["start_wall_time"] = start_wall_ns * 1e-9;
-  std::vector<std::string> warnings;
-  SummaryAdditions additions = clock_summary(scenario, clocks, start_wall_ns > 0, latency, warnings);
+  run_keys["telemetry_unsent"] = telemetry_unsent;
+  SummaryAdditions additions = clock_summary(scenario, clocks, start_wall_ns > 0 && !resumed, latency, warnings);
   additions.links.resize(scenario.links.size(), nlohmann::json::object());
   for (std::size_t k = 0; k < scenario.links.size(); ++k) additions.links[k].update(dds_health[k]);
   nlohmann::json gaps = nlohmann::json::object();
@@ -453,6 +510,13 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   }
   for (const std::string& w : warnings) std::fprintf(stderr, "coordinator: warning: %s\n", w.c_str());
   run_keys["telemetry_gaps"] = gaps;
+  run_keys["coordinator_gap"] = nullptr;
+  if (resumed) {
+    // What this coordinator never saw: from t = 0 to the step before its first record.
+    run_keys["coordinator_gap"] = {0.0, (telemetry.resumed_at() - 1) * scenario.dt};
+    warnings.push_back("this coordinator was restarted mid-run: it recorded from t = " +
+                       std::to_string(telemetry.resumed_at() * scenario.dt) + " s on");
+  }
   run_keys["warnings"] = warnings;
   recorder.finish(run_keys, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(),
                   additions);

@@ -140,7 +140,7 @@ bool ControlValidator::check(std::uint32_t key, std::span<const std::uint8_t> by
 
 std::optional<ControlReject> ControlValidator::check_fields(std::uint32_t key, const RunControl& m) const {
   const RunControl::Kind kind = m.kind();
-  const bool from_agent = kind == RunControl::READY || kind == RunControl::CLOCK_REPLY;
+  const bool from_agent = kind == RunControl::READY || kind == RunControl::CLOCK_REPLY || kind == RunControl::RUNNING;
   const bool from_coordinator =
       kind == RunControl::START || kind == RunControl::STOP || kind == RunControl::CLOCK_PROBE;
   if (!from_agent && !from_coordinator) return ControlReject::kUnknownKind;
@@ -155,6 +155,9 @@ std::optional<ControlReject> ControlValidator::check_fields(std::uint32_t key, c
   bool fields_ok = true;
   switch (kind) {
     case RunControl::READY: fields_ok = m.start_wall_ns() == 0 && m.reason().empty(); break;
+    case RunControl::RUNNING:
+      fields_ok = m.reason().empty() && m.start_wall_ns() >= 0 && (!realtime_ || m.start_wall_ns() > 0);
+      break;
     // The stamps are CLOCK_REALTIME, so positive; that also keeps their differences from overflowing.
     case RunControl::CLOCK_REPLY:
       fields_ok = m.probe_t1_ns() > 0 && m.probe_t2_ns() > 0 && m.probe_t3_ns() > 0;

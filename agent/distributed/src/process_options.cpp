@@ -69,6 +69,11 @@ transport::DdsOptions dds_options(const ProcessOptions& o, std::array<bool, tran
   d.config = config_text(o.dds_config);
   d.realtime_outputs = o.clock == Clock::kRealtime;
   d.batch_writes = o.clock == Clock::kVirtual;
+  // A process that dies is forgotten within kParticipantLease, not DDS's 10 s: until then
+  // reliable writers hold data for its readers (docs/reliability.md).
+  d.participant_lease = kParticipantLease;
+  // A real-time agent's loop must never wait on the coordinator.
+  if (o.clock == Clock::kRealtime) d.telemetry_blocking = 0.0;
   d.write = write;
   d.read = read;
   return d;

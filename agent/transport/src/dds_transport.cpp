@@ -44,8 +44,11 @@ dds_qos_t* channel_qos(int c, const DdsOptions& o, bool reader) {
     dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);  // last message per key (agent)
   } else {
-    // Virtual-clock outputs and all telemetry: nothing may be lost; a slow reader throttles.
-    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(30));
+    // Virtual-clock outputs and all telemetry: nothing may be lost; a slow reader throttles,
+    // except where telemetry must not stall its writer (then it is dropped and counted).
+    const bool telemetry = c == static_cast<int>(Channel::kTelemetry);
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE,
+                         telemetry && !reader ? static_cast<dds_duration_t>(o.telemetry_blocking * 1e9) : DDS_SECS(30));
     dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
   }
   return qos;
@@ -156,7 +159,11 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
   dds_write_set_batch(o.batch_writes);
   std::string topic_in_setup;  ///< for a refusal's message
   try {
-    dds_qos_t* participant_qos = o.security ? security_qos(*o.security) : nullptr;
+    dds_qos_t* participant_qos = o.security ? security_qos(*o.security) : dds_create_qos();
+    // Cyclone takes a participant's lease from its liveliness QoS.
+    if (o.participant_lease > 0.0) {
+      dds_qset_liveliness(participant_qos, DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(o.participant_lease * 1e9));
+    }
     e_->participant = dds_create_participant(o.domain, participant_qos, nullptr);
     dds_delete_qos(participant_qos);
     check(e_->participant, "create_participant");
@@ -219,7 +226,7 @@ DdsTransport::~DdsTransport() {
   if (e_->domain > 0) dds_delete(e_->domain);
 }
 
-void DdsTransport::publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) {
+bool DdsTransport::publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) {
   const dds_entity_t writer = e_->writers[static_cast<int>(channel)];
   if (writer <= 0) throw std::logic_error("publish on a channel this transport does not write");
   tasksync_Envelope message{};
@@ -227,7 +234,10 @@ void DdsTransport::publish(Channel channel, std::uint32_t key, std::span<const s
   message.payload._buffer = const_cast<std::uint8_t*>(bytes.data());  // not freed: _release false
   message.payload._length = message.payload._maximum = static_cast<std::uint32_t>(bytes.size());
   message.payload._release = false;
-  check(dds_write(writer, &message), "write");
+  const dds_return_t rc = dds_write(writer, &message);
+  if (rc == DDS_RETCODE_TIMEOUT) return false;  // a reliable writer with no room in time
+  check(rc, "write");
+  return true;
 }
 
 void DdsTransport::flush() {

@@ -13,10 +13,11 @@ MemoryTransport::~MemoryTransport() {
   e.erase(std::remove(e.begin(), e.end(), this), e.end());
 }
 
-void MemoryTransport::publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) {
+bool MemoryTransport::publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) {
   for (MemoryTransport* endpoint : bus_.endpoints_) {
     endpoint->inbox_[static_cast<int>(channel)].push_back({key, {bytes.begin(), bytes.end()}});
   }
+  return true;
 }
 
 int MemoryTransport::take(Channel channel, Sink& sink) {

@@ -34,6 +34,9 @@ struct ProcessOptions {
   int status_port = -1;
 };
 
+/// The DDS participant lease of every tasksync process [s] (docs/reliability.md).
+inline constexpr double kParticipantLease = 2.0;
+
 /// Transport options for a process with these roles.
 transport::DdsOptions dds_options(const ProcessOptions& options, std::array<bool, transport::kChannelCount> write,
                                   std::array<bool, transport::kChannelCount> read);

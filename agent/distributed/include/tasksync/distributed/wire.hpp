@@ -29,6 +29,9 @@ constexpr std::size_t max_output_bytes(int task_dim) {
 
 std::span<const std::uint8_t> encode_output(const OutputSample& sample, std::int64_t wall_send_ns, Codec& codec);
 
+/// Steps of telemetry per DDS sample: 20 ms of delay to the coordinator's view, 20x fewer samples.
+inline constexpr int kStepsPerTelemetryBatch = 20;
+
 /// Appends one step to the telemetry batch being built in `codec`.
 void append_step(const tasksync::StepTelemetry& step, Codec& codec);
 /// Steps appended since the last encode_batch().

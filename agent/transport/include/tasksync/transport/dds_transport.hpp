@@ -52,6 +52,12 @@ struct DdsOptions {
   /// (none). The deadline is offered by writers and requested by readers alike.
   double output_deadline = 0.0;
   double output_liveliness_lease = 0.0;  ///< AUTOMATIC liveliness lease
+  /// How long others keep this process's participant after its last sign of life [s]; 0: DDS's
+  /// default (10 s). Until then a reliable writer keeps data for a dead reader.
+  double participant_lease = 0.0;
+  /// How long publishing on the telemetry channel may wait for room [s]: 0 for a process whose
+  /// loop must never stall on a slow or dead coordinator (it then drops and counts).
+  double telemetry_blocking = 30.0;
   /// Authentication, access control and encryption with these files; none: plain DDS. One
   /// secured identity per process: Cyclone's access control keeps the first one per domain.
   std::optional<DdsSecurity> security;
@@ -83,7 +89,7 @@ class DdsTransport final : public Transport {
   explicit DdsTransport(const DdsOptions& options);
   ~DdsTransport() override;
 
-  void publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;
+  bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;
   void flush() override;
   int take(Channel channel, Sink& sink) override;
   void wait(std::chrono::milliseconds timeout) override;

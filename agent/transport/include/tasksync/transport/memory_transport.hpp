@@ -28,7 +28,7 @@ class MemoryTransport final : public Transport {
   explicit MemoryTransport(MemoryBus& bus);
   ~MemoryTransport() override;
 
-  void publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;
+  bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;
   int take(Channel channel, Sink& sink) override;
   void flush() override {}
   void wait(std::chrono::milliseconds) override {}

@@ -34,8 +34,9 @@ class Sink {
 class Transport {
  public:
   virtual ~Transport() = default;
-  /// Sends one message. @throws std::runtime_error when the transport fails.
-  virtual void publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) = 0;
+  /// Sends one message; false when a reliable channel had no room for it within its blocking
+  /// time (it is dropped). @throws std::runtime_error when the transport fails.
+  virtual bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) = 0;
   /// Sends what publish() may have held back (write batching); a no-op when nothing is held.
   virtual void flush() = 0;
   /// Hands every message received on `channel` since the last call to `sink`; returns the count.
