@@ -10,6 +10,7 @@
 #include <cmath>
 #include <thread>
 
+#include "runtime/run_helpers.hpp"
 #include "tasksync/distributed/process_options.hpp"
 #include "tasksync/distributed/wire.hpp"
 #include "tasksync/runtime/scenario.hpp"
@@ -157,8 +158,10 @@ TEST(ClockSync, ProbesOverDdsOnOneHostFindNoOffsetBeyondTheBound) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     // Agent 5 does not exist.
-    const std::vector<ClockEstimate> e =
-        probe_clocks(coordinator, run, {3, 5}, {.rounds = 6, .reply_timeout = std::chrono::milliseconds(200)});
+    const Scenario scenario = load_scenario(test::scenario_path("paper-sim-base.yaml"));
+    wire::ControlValidator validator(scenario, run, false, "coordinator", nullptr);
+    const std::vector<ClockEstimate> e = probe_clocks(coordinator, run, validator, {3, 5},
+                                                      {.rounds = 6, .reply_timeout = std::chrono::milliseconds(200)});
     stop = true;
     ASSERT_EQ(e.size(), 2u);
     EXPECT_EQ(e[0].exchanges, 6);

@@ -79,8 +79,10 @@ def reference(tasksync, file):
     return load_summary(out), positions(out)
 
 
-def worst_pair(summary, at, start, end):
-    return max(pair_error(at[t], p["a"], p["b"]) for t in at if start <= t <= end for p in summary["pairs"]
+def worst_excess(summary, at, ref, start, end):
+    """Largest amount by which a pair's sync error exceeds the fault-free run's at the same time [m]."""
+    return max(pair_error(at[t], p["a"], p["b"]) - pair_error(ref[t], p["a"], p["b"])
+               for t in at if start <= t <= end and t in ref for p in summary["pairs"]
                if p["a"] in at[t] and p["b"] in at[t])
 
 
@@ -318,13 +320,13 @@ def partition(tasksync, name, cut):
         expect(l["health"]["dropped"] == 0, f"link {l['from']}->{l['to']} was dropped too: {l['health']['events']}")
     check_bounded(s, 2e-2, 5e-2)
     at = positions(out)
-    ref_summary, ref = reference(tasksync, scenario("paper-sim-delay25.yaml"))
-    during, during_ref = worst_pair(s, at, 8.5, 12.5), worst_pair(ref_summary, ref, 8.5, 12.5)
+    _, ref = reference(tasksync, scenario("paper-sim-delay25.yaml"))
+    during, after = worst_excess(s, at, ref, 8.0, 12.0), worst_excess(s, at, ref, 13.0, 20.0)
     settled = resync_time(s, at, 11.0)
     expect(settled is not None, "no re-synchronization after the heal")
-    print(f"  worst pair sync error over t = [8.5, 12.5] s: {during * 1e3:.2f} mm ({during_ref * 1e3:.2f} mm "
-          f"without the cut); every pair below 1 cm from t = {settled} s; worst pair max after 10 s: "
-          f"{max(p['sync_error_max_after_10s'] for p in s['pairs']) * 1e3:.2f} mm")
+    print(f"  largest excess of a pair's sync error over the fault-free run's: {during * 1e3:.2f} mm over "
+          f"t = [8, 12] s, {after * 1e3:.2f} mm over [13, 20] s; every pair below 1 cm from t = {settled} s; "
+          f"worst pair max after 10 s: {max(p['sync_error_max_after_10s'] for p in s['pairs']) * 1e3:.2f} mm")
 
 
 # --- a rogue on the domain ---------------------------------------------------------------------

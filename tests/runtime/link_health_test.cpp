@@ -67,6 +67,21 @@ TEST(LinkHealth, HoldsThroughTheDeadlineThenFadesLinearlyAndRecoversAtTheSameRat
   EXPECT_EQ(s.health.count(LinkEvent::Kind::kDropped), 0);
 }
 
+TEST(LinkHealth, TellsTheNeighbourItIsHeardUnlessDroppedAndStale) {
+  Stepper s;
+  s.run(1.0);
+  const double silent_at = s.now();
+  s.run(0.2, silent_at);
+  ASSERT_EQ(s.health.state(), LinkState::kSilent);
+  EXPECT_TRUE(s.health.hears());  // a passing deadline miss must not make the neighbour drop us
+  s.run(1.0, silent_at);
+  ASSERT_EQ(s.health.state(), LinkState::kDropped);
+  EXPECT_FALSE(s.health.hears());  // a drop is mirrored
+  s.run(kDt);
+  EXPECT_TRUE(s.health.hears());  // fresh again: the neighbour may readmit us as we readmit it
+  EXPECT_EQ(s.health.state(), LinkState::kDropped);
+}
+
 TEST(LinkHealth, DropsOnStalenessLivelinessOrThePeerWithTheCauseLogged) {
   {
     Stepper s;

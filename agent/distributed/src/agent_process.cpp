@@ -72,7 +72,10 @@ class ControlSink final : public transport::Sink {
       probe = message;
       probe_taken_ns = taken_ns;
       probe_pending = true;
-    } else if (message.kind() == wire::RunControl::START) {
+    } else if (message.kind() == wire::RunControl::START ||
+               (message.kind() == wire::RunControl::RUNNING && message.agent() != id_ && !started)) {
+      // START, or a running agent's word of it: so a restarted agent joins even while the
+      // coordinator is down too.
       started = true;
       start_wall_ns = message.start_wall_ns();
     } else if (message.kind() == wire::RunControl::STOP) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "tasksync/distributed/input_validator.hpp"
 #include "tasksync/distributed/process_options.hpp"
 #include "tasksync/distributed/wire.hpp"
 
@@ -12,10 +13,10 @@ namespace {
 
 using transport::Channel;
 
-/// Collects the reply to the one probe in flight.
+/// Collects the reply to the one probe in flight; every message passes the validator first.
 class ReplySink final : public transport::Sink {
  public:
-  explicit ReplySink(const std::string& run_id) : run_id_(run_id) {}
+  explicit ReplySink(wire::ControlValidator& validator) : validator_(validator) {}
   void expect(std::uint32_t agent, std::uint32_t seq) {
     agent_ = agent;
     seq_ = seq;
@@ -24,8 +25,8 @@ class ReplySink final : public transport::Sink {
   void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
     const std::int64_t t4 = realtime_ns();  // stamped first: it is part of the round trip
     wire::RunControl m;
-    if (key != agent_ || !wire::decode_control(bytes, m) || m.run_id() != run_id_ ||
-        m.kind() != wire::RunControl::CLOCK_REPLY || m.agent() != agent_ || m.probe_seq() != seq_) {
+    if (!validator_.check(key, bytes, m) || key != agent_ || m.kind() != wire::RunControl::CLOCK_REPLY ||
+        m.probe_seq() != seq_) {
       return;  // READY, our own probe, or a stale reply
     }
     exchange = {m.probe_t1_ns(), m.probe_t2_ns(), m.probe_t3_ns(), t4};
@@ -35,7 +36,7 @@ class ReplySink final : public transport::Sink {
   ClockExchange exchange;
 
  private:
-  const std::string& run_id_;
+  wire::ControlValidator& validator_;
   std::uint32_t agent_ = 0, seq_ = 0;
 };
 
@@ -61,10 +62,11 @@ bool clock_offset_suspect(const ClockEstimate& e, double latency) {
 }
 
 std::vector<ClockEstimate> probe_clocks(transport::Transport& net, const std::string& run_id,
-                                        const std::vector<std::uint32_t>& ids, const ClockProbeOptions& options) {
+                                        wire::ControlValidator& validator, const std::vector<std::uint32_t>& ids,
+                                        const ClockProbeOptions& options) {
   std::vector<ClockEstimate> estimates(ids.size());
   std::vector<int> misses(ids.size(), 0);
-  ReplySink sink(run_id);
+  ReplySink sink(validator);
   std::uint32_t seq = 0;
   for (int round = 0; round < options.rounds; ++round) {
     for (std::size_t i = 0; i < ids.size(); ++i) {

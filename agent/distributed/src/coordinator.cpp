@@ -359,7 +359,7 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   } else if (failure.empty() && !interrupted) {
     std::vector<std::uint32_t> ids;
     for (const AgentSpec& a : scenario.agents) ids.push_back(static_cast<std::uint32_t>(a.id));
-    clocks = probe_clocks(net, options.run_id, ids);
+    clocks = probe_clocks(net, options.run_id, ready.validator, ids);
     std::string offsets;
     for (std::size_t i = 0; i < ids.size(); ++i) {
       char text[96];

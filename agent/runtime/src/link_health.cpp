@@ -51,15 +51,23 @@ void LinkHealth::log(double t, LinkEvent::Kind kind, DropCause cause) {
 double LinkHealth::update(double t, double staleness, bool alive, bool heard) {
   const bool arrived = !std::isnan(staleness);
   const bool fresh = arrived && staleness <= policy_.deadline;
-  hears_ = fresh || (state_ == LinkState::kWaiting && !arrived);
+  advance(t, staleness, fresh, alive, heard);
+  // A neighbour is told it is heard unless this side has dropped it and hears nothing fresh:
+  // so a drop is mirrored, a passing deadline miss is not, and two dropped sides that both
+  // receive fresh data again learn it from each other.
+  hears_ = state_ != LinkState::kDropped || fresh;
+  return weight_;
+}
+
+void LinkHealth::advance(double t, double staleness, bool fresh, bool alive, bool heard) {
   switch (state_) {
     case LinkState::kWaiting:
       // The first sample starts the edge at full weight: the paper's setting at t = 0.
-      if (arrived) {
+      if (!std::isnan(staleness)) {
         state_ = LinkState::kLive;
         weight_ = 1.0;
       }
-      return weight_;
+      return;
     case LinkState::kLive:
     case LinkState::kSilent: {
       DropCause cause = DropCause::kNone;
@@ -71,7 +79,7 @@ double LinkHealth::update(double t, double staleness, bool alive, bool heard) {
         weight_ = 0.0;
         ready_since_ = -1.0;
         log(t, LinkEvent::Kind::kDropped, cause);
-        return weight_;
+        return;
       }
       if (state_ == LinkState::kLive && !fresh) {
         state_ = LinkState::kSilent;
@@ -81,7 +89,7 @@ double LinkHealth::update(double t, double staleness, bool alive, bool heard) {
         log(t, LinkEvent::Kind::kRecovered);
       }
       weight_ = std::clamp(weight_ + (state_ == LinkState::kLive ? ramp_ : -ramp_), 0.0, 1.0);
-      return weight_;
+      return;
     }
     case LinkState::kDropped:
       dropped_seconds_ += dt_;
@@ -93,9 +101,8 @@ double LinkHealth::update(double t, double staleness, bool alive, bool heard) {
         state_ = LinkState::kLive;
         log(t, LinkEvent::Kind::kReadmitted);
       }
-      return weight_;
+      return;
   }
-  return weight_;
 }
 
 }  // namespace tasksync

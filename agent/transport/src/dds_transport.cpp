@@ -59,22 +59,25 @@ dds_qos_t* channel_qos(int c, const DdsOptions& o, bool reader) {
 /// that whichever domain config is in use (loopback, LAN, CYCLONEDDS_URI) stays as it is.
 dds_qos_t* security_qos(const DdsSecurity& s) {
   dds_qos_t* qos = dds_create_qos();
+  const auto prop = [qos](const std::string& name, const std::string& value) {
+    dds_qset_prop(qos, name.c_str(), value.c_str());
+  };
+  // Each plugin: dds.sec.<kind>.library.{path, init, finalize}.
+  const auto plugin = [&](const std::string& kind, const std::string& library, const std::string& entry) {
+    prop("dds.sec." + kind + ".library.path", "dds_security_" + library);
+    prop("dds.sec." + kind + ".library.init", "init_" + entry);
+    prop("dds.sec." + kind + ".library.finalize", "finalize_" + entry);
+  };
   const auto file = [](const std::string& path) { return "file:" + path; };
-  dds_qset_prop(qos, "dds.sec.auth.library.path", "dds_security_auth");
-  dds_qset_prop(qos, "dds.sec.auth.library.init", "init_authentication");
-  dds_qset_prop(qos, "dds.sec.auth.library.finalize", "finalize_authentication");
-  dds_qset_prop(qos, "dds.sec.auth.identity_ca", file(s.identity_ca).c_str());
-  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", file(s.identity_certificate).c_str());
-  dds_qset_prop(qos, "dds.sec.auth.private_key", file(s.private_key).c_str());
-  dds_qset_prop(qos, "dds.sec.access.library.path", "dds_security_ac");
-  dds_qset_prop(qos, "dds.sec.access.library.init", "init_access_control");
-  dds_qset_prop(qos, "dds.sec.access.library.finalize", "finalize_access_control");
-  dds_qset_prop(qos, "dds.sec.access.permissions_ca", file(s.permissions_ca).c_str());
-  dds_qset_prop(qos, "dds.sec.access.governance", file(s.governance).c_str());
-  dds_qset_prop(qos, "dds.sec.access.permissions", file(s.permissions).c_str());
-  dds_qset_prop(qos, "dds.sec.crypto.library.path", "dds_security_crypto");
-  dds_qset_prop(qos, "dds.sec.crypto.library.init", "init_crypto");
-  dds_qset_prop(qos, "dds.sec.crypto.library.finalize", "finalize_crypto");
+  plugin("auth", "auth", "authentication");
+  prop("dds.sec.auth.identity_ca", file(s.identity_ca));
+  prop("dds.sec.auth.identity_certificate", file(s.identity_certificate));
+  prop("dds.sec.auth.private_key", file(s.private_key));
+  plugin("access", "ac", "access_control");
+  prop("dds.sec.access.permissions_ca", file(s.permissions_ca));
+  prop("dds.sec.access.governance", file(s.governance));
+  prop("dds.sec.access.permissions", file(s.permissions));
+  plugin("crypto", "crypto", "crypto");
   return qos;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tasksync.pb.h"
+#include "tasksync/distributed/input_validator.hpp"
 #include "tasksync/runtime/run_recorder.hpp"
 #include "tasksync/transport/transport.hpp"
 
@@ -46,9 +47,11 @@ struct ClockProbeOptions {
 
 /// Coordinator side: probes agents `ids` one exchange at a time (the control topic keeps one
 /// sample per sender), round-robin, `options.rounds` times each. Returns one estimate per id, in
-/// order; an agent that never replied has exchanges == 0.
+/// order; an agent that never replied has exchanges == 0. Replies pass `validator` (which
+/// counts what it drops) like every other run-control message.
 std::vector<ClockEstimate> probe_clocks(transport::Transport& net, const std::string& run_id,
-                                        const std::vector<std::uint32_t>& ids, const ClockProbeOptions& options = {});
+                                        wire::ControlValidator& validator, const std::vector<std::uint32_t>& ids,
+                                        const ClockProbeOptions& options = {});
 
 /// Share of a one-way latency that a clock offset may reach before it is flagged.
 inline constexpr double kClockOffsetWarnFraction = 0.1;

@@ -69,7 +69,7 @@ class LinkHealth {
 
   double weight() const { return weight_; }
   LinkState state() const { return state_; }
-  /// What this agent tells the sender: its data reaches us fresh (or has not started yet).
+  /// What this agent tells the sender: the edge is not dropped here, or its data is fresh again.
   bool hears() const { return hears_; }
 
   const std::array<LinkEvent, kMaxEvents>& events() const { return events_; }
@@ -80,6 +80,8 @@ class LinkHealth {
   double dropped_seconds() const { return dropped_seconds_; }
 
  private:
+  /// The state machine of the header's comment, one step.
+  void advance(double t, double staleness, bool fresh, bool alive, bool heard);
   void log(double t, LinkEvent::Kind kind, DropCause cause = DropCause::kNone);
 
   FailurePolicy policy_;
