@@ -94,6 +94,18 @@ def events(summary, a, b, kind=None):
     return [e for e in link(summary, a, b)["health"]["events"] if kind is None or e["event"] == kind]
 
 
+def check_live_graph(summary, expect_split):
+    """The coordinator's account of the links in use: every drop came back by the end, and the
+    graph was found not strongly connected exactly when the fault split it."""
+    g = summary["live_graph"]
+    split = [c for c in g["changes"] if not c["strongly_connected"]]
+    print(f"  coordinator: {g['changes_total']} changes of the live graph, {len(split)} of them leaving it "
+          f"not strongly connected; down at the end: {g['links_down_at_end']}")
+    expect(g["changes_total"] > 0, "the coordinator saw no change of the live graph")
+    expect(g["links_down_at_end"] == [], f"links still down at the end: {g['links_down_at_end']}")
+    expect(bool(split) == expect_split, f"strongly connected throughout: {not split}, expected {not expect_split}")
+
+
 def run_tasksync(tasksync, args, timeout):
     result = subprocess.run([tasksync] + args, capture_output=True, text=True, timeout=timeout)
     return result.returncode, result.stdout + result.stderr
@@ -217,6 +229,7 @@ def kill_restart(tasksync):
         expect(bool(own), f"the restarted agent {KILLED} never admitted {n}")
         if own:
             print(f"  restarted agent {KILLED} admitted {n} {1e3 * (own[0]['t'] - restarted_at):.0f} ms after its restart")
+    check_live_graph(s, expect_split=True)
     at = positions(out)
     _, ref = reference(tasksync, file)
     others = [i for i in range(1, 9) if i != KILLED]
@@ -315,6 +328,7 @@ def partition(tasksync, name, cut):
                 print(f"  {frm}->{to}: dropped ({drops[0]['cause']}) at t = {drops[0]['t']:.3f} s, "
                       f"readmitted at t = {readmits[0]['t']:.3f} s, "
                       f"{link(s, frm, to)['health']['dropped_seconds']:.2f} s out")
+    check_live_graph(s, expect_split=name == "fault-split-ring")
     uncut = [l for l in s["links"] if (l["from"], l["to"]) not in cut and (l["to"], l["from"]) not in cut]
     for l in uncut:
         expect(l["health"]["dropped"] == 0, f"link {l['from']}->{l['to']} was dropped too: {l['health']['events']}")

@@ -27,6 +27,8 @@ constexpr std::array<bool, transport::kChannelCount> kCoordinatorReads{false, tr
 /// An agent silent this long is taken to be down: the steps it owes are recorded without it,
 /// and at the end it is named as lost.
 constexpr auto kAgentLostAfter = std::chrono::seconds(2);
+/// Changes of the live graph kept in summary.json (all are counted).
+constexpr long kMaxGraphChanges = 256;
 /// Lead of the real-time start over the START message, for it to reach every agent [ns].
 constexpr std::int64_t kRealtimeStartLeadNs = 500'000'000;
 
@@ -41,7 +43,8 @@ class TelemetrySink final : public transport::Sink {
       : s_(s), recorder_(recorder), n_(s.agents.size()), capacity_(history_capacity(s)), slots_(capacity_ * n_),
         has_(capacity_ * n_, false), filled_(capacity_, 0), reports_(n_), incoming_(n_), last_heard_(n_),
         gaps_(n_), realtime_(realtime), lag_(realtime ? std::min<long>(static_cast<long>(capacity_) - 1, std::lround(1.0 / s.dt))
-                                 : static_cast<long>(capacity_)) {
+                                 : static_cast<long>(capacity_)),
+        live_(s.links.size(), -1) {
     effective_now.assign(s.links.size(), std::nan(""));
     for (std::size_t l = 0; l < s.links.size(); ++l) incoming_[s.links[l].to].push_back(static_cast<int>(l));
   }
@@ -97,6 +100,7 @@ class TelemetrySink final : public transport::Sink {
     has_[slot] = true;
     for (std::size_t link = 0; link < incoming_[agent].size(); ++link) {
       effective_now[incoming_[agent][link]] = step.effective_delay[static_cast<int>(link)];
+      track_live_graph(incoming_[agent][link], step.link_weight[static_cast<int>(link)] > 0.0, step.t);
     }
     ++filled_[step.step % capacity_];
     while (!resuming_ && next_step <= newest_ && filled_[next_step % capacity_] == n_) record_next();
@@ -135,6 +139,15 @@ class TelemetrySink final : public transport::Sink {
   const std::vector<std::optional<wire::AgentReport>>& reports() const { return reports_; }
   /// Per agent (scenario order): the [from, to] control times of the steps recorded without it.
   const std::vector<std::vector<std::pair<double, double>>>& gaps() const { return gaps_; }
+  /// summary.json's `live_graph`: the changes of the graph of links in use, and what is down.
+  nlohmann::json live_graph() const {
+    nlohmann::json down = nlohmann::json::array();
+    for (std::size_t l = 0; l < s_.links.size(); ++l) {
+      if (live_[l] == 0) down.push_back({s_.agents[s_.links[l].from].id, s_.agents[s_.links[l].to].id});
+    }
+    return {{"changes", graph_changes_}, {"changes_total", graph_changes_total_}, {"links_down_at_end", down}};
+  }
+
   /// The newest step any agent sent, -1 before the first.
   long newest() const { return newest_; }
 
@@ -144,6 +157,33 @@ class TelemetrySink final : public transport::Sink {
   std::vector<double> effective_now;  ///< per link: the newest T^ reported [s]
 
  private:
+  /// A link goes out of use or back into it: the change is kept (the first kMaxGraphChanges),
+  /// with whether the live graph is still strongly connected and balanced, and a warning when
+  /// it is not.
+  void track_live_graph(int link, bool live, double t) {
+    int& state = live_[link];
+    if (state == (live ? 1 : 0) || (state == -1 && !live)) return;
+    const bool first_use = state == -1;
+    state = live ? 1 : 0;
+    if (first_use) return;
+    std::vector<DirectedLink> in_use;
+    for (std::size_t l = 0; l < s_.links.size(); ++l) {
+      if (live_[l] != 0) in_use.push_back({s_.links[l].from, s_.links[l].to});
+    }
+    const CommunicationGraph graph(s_.agent_ids(), in_use);
+    const auto disconnected = graph.connectivity_violation();
+    const auto unbalanced = graph.balance_violation();
+    const int from = s_.agents[s_.links[link].from].id, to = s_.agents[s_.links[link].to].id;
+    if (graph_changes_total_++ < kMaxGraphChanges) {
+      graph_changes_.push_back({{"t", t}, {"from", from}, {"to", to}, {"live", live},
+                                {"strongly_connected", !disconnected}, {"balanced", !unbalanced}});
+      if (disconnected) {
+        std::fprintf(stderr, "coordinator: warning: t = %.3f s: link %d->%d %s; the live graph is not strongly connected: %s\n",
+                     t, from, to, live ? "back" : "dropped", disconnected->c_str());
+      }
+    }
+  }
+
   /// While resuming: notes where each agent is. Recording starts two telemetry batches past the
   /// furthest first step heard, from where every agent's batches arrive whole; it is settled once
   /// every agent has been heard from (or, in real time, kAgentLostAfter after the first). Returns
@@ -205,6 +245,10 @@ class TelemetrySink final : public transport::Sink {
   std::vector<std::vector<std::pair<double, double>>> gaps_;
   bool realtime_;
   long lag_;  ///< steps the newest may run ahead of the oldest incomplete one
+  /// Per link: -1 not yet in use (run start), 1 in use (weight > 0 at its receiver), 0 dropped.
+  std::vector<int> live_;
+  nlohmann::json graph_changes_ = nlohmann::json::array();
+  long graph_changes_total_ = 0;
   bool resuming_ = false;
   long resumed_at_ = 0;
   std::vector<long> first_heard_;  ///< while resuming: per agent, the first step heard, or -1
@@ -510,6 +554,7 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   }
   for (const std::string& w : warnings) std::fprintf(stderr, "coordinator: warning: %s\n", w.c_str());
   run_keys["telemetry_gaps"] = gaps;
+  run_keys["live_graph"] = telemetry.live_graph();
   run_keys["coordinator_gap"] = nullptr;
   if (resumed) {
     // What this coordinator never saw: from t = 0 to the step before its first record.
