@@ -109,7 +109,9 @@ void expect_run_equals_sim(const std::string& scenario, const std::string& id) {
   EXPECT_EQ(a["telemetry_gaps"], nlohmann::json::object());
   EXPECT_TRUE(a["coordinator_gap"].is_null());
   for (const auto& [agent_id, unsent] : a["telemetry_unsent"].items()) EXPECT_EQ(unsent, 0) << agent_id;
-  for (const char* key : {"telemetry_gaps", "coordinator_gap", "telemetry_unsent"}) a.erase(key);
+  // The coordinator's view of the live graph follows the weights the agents used, which the
+  // links' `health` compares with sim's.
+  for (const char* key : {"telemetry_gaps", "coordinator_gap", "telemetry_unsent", "live_graph"}) a.erase(key);
   for (auto& link : a["links"]) {  // wall-clock measurements: null in sim
     EXPECT_EQ(link["dds_liveliness_lost"], 0) << link;  // no deadline is set under the virtual clock
     for (const char* key : {"dds_deadline_missed", "dds_liveliness_lost", "network_latency_p50", "network_latency_p99", "network_latency_max",

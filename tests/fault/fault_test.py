@@ -4,6 +4,7 @@ bounded in time, each printing its figures. Exit 0 when every criterion holds, 1
 that fails.
 
   fault_test.py kill-restart TASKSYNC       kill -9 one of 8 agents mid-run, restart it 2 s later
+  fault_test.py virtual-kill TASKSYNC       the same under the virtual clock: the run stops, naming the agent
   fault_test.py coordinator-restart TASKSYNC
                                             kill -9 the coordinator mid-run, start a new one 2 s later
   fault_test.py partition TASKSYNC          link 1-2 down for 3 s (deploy/scenarios/fault-partition-link.yaml)
@@ -252,6 +253,43 @@ def kill_restart(tasksync):
     print(f"  loop lateness p99, worst agent: {worst_loop * 1e6:.0f} us")
 
 
+# --- the virtual clock: a dead neighbour ends the run, a restarted agent refuses -----------------
+
+def virtual_kill(tasksync):
+    out = tempfile.mkdtemp(prefix="tasksync-fault-")
+    group = Group(tasksync, out, [scenario("paper-sim-delay25.yaml"), "--run-id", f"fv{os.getpid()}", "--clock",
+                                  "virtual", "--timeout", "30", "--set", "duration=300"], range(1, 5))
+    try:
+        t0 = group.start_wall_time()
+        if t0 is None:
+            return
+        time.sleep(max(0.0, t0 + 2.0 - time.time()))
+        group.agents[3].send_signal(signal.SIGKILL)
+        group.agents[3].wait()
+        killed = time.time()
+        restarted = group.start("agent-3-again", ["agent", "--id", "3"])
+        refused = restarted.wait(timeout=60)
+        status = group.wait(90)
+        ended = time.time()
+    finally:
+        group.kill_all()
+    print(f"virtual clock: kill -9 agent 3 2 s into the run, restart it at once; the run ended "
+          f"{ended - killed:.1f} s after the kill")
+    expect(refused == 1 and "cannot rejoin" in group.log("agent-3-again"),
+           f"the restarted agent did not refuse (status {refused}): {group.log('agent-3-again')[-500:]}")
+    # The first neighbour to see it gone ends the run; the coordinator then stops everyone.
+    noticed = [n for n in (2, 4) if "neighbour 3 is gone" in group.log(f"agent-{n}")]
+    expect(bool(noticed), "no neighbour stopped on its lost neighbour")
+    for n in (1, 2, 4):
+        expect(group.agents[n].returncode == 1, f"agent {n} exited with {group.agents[n].returncode}")
+    expect(status == 1 and "neighbour 3 is gone" in group.log("coordinator"),
+           f"the coordinator did not fail naming the lost neighbour (status {status})")
+    expect(ended - killed < 20, "the run took longer than the lost-neighbour grace to end")
+    print("  " + group.log("agent-3-again").strip().splitlines()[-1])
+    for n in noticed:
+        print("  " + [l for l in group.log(f"agent-{n}").splitlines() if "is gone" in l][-1])
+
+
 # --- kill -9 the coordinator, restart it -------------------------------------------------------
 
 def coordinator_restart(tasksync, clock):
@@ -456,6 +494,8 @@ def main():
     started = time.time()
     if mode == "kill-restart":
         kill_restart(tasksync)
+    elif mode == "virtual-kill":
+        virtual_kill(tasksync)
     elif mode == "coordinator-restart":
         coordinator_restart(tasksync, "realtime")
         coordinator_restart(tasksync, "virtual")

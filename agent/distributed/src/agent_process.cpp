@@ -29,6 +29,9 @@ constexpr std::array<bool, transport::kChannelCount> kAgentReads{true, false, tr
 constexpr std::int32_t kFifoPriority = 50;
 /// A joining agent's first step is this far ahead of the group's clock: time to set up [ns].
 constexpr std::int64_t kJoinLeadNs = 20'000'000;
+/// Under the virtual clock a START older than this on arrival was given before this agent
+/// started: it was restarted into a running group [ns].
+constexpr std::int64_t kVirtualStartAgeNs = 2'000'000'000;
 /// The virtual clock gives up on a neighbour DDS has seen gone this long [s] (longer than any
 /// pause of a loaded machine's lease renewal).
 constexpr double kVirtualLostGrace = 2.0;
@@ -215,11 +218,12 @@ int run_agent(const ProcessOptions& options, int id) {
   const bool realtime = options.clock == Clock::kRealtime;
   const long steps = scenario.steps();
   const std::int64_t period_ns = static_cast<std::int64_t>(scenario.dt * 1e9 + 0.5);
-  // START before our READY, or (real time) a start already past: the group runs already, and
-  // this agent (re)joins it. In real time it catches up to the group's clock; the virtual clock
-  // cannot rejoin (docs/reliability.md).
+  // START before our READY, or a start already past (under the virtual clock: by more than a
+  // START takes to arrive): the group runs already, and this agent (re)joins it. In real time it
+  // catches up to the group's clock; the virtual clock cannot rejoin (docs/reliability.md).
   long first_step = 0;
-  if (!ready_sent || (realtime && realtime_ns() > control.start_wall_ns + period_ns)) {
+  const std::int64_t start_age_ns = realtime_ns() - control.start_wall_ns;
+  if (!ready_sent || start_age_ns > (realtime ? period_ns : kVirtualStartAgeNs)) {
     if (!realtime) {
       fail("the group started without this agent; under the virtual clock a restarted agent cannot rejoin "
            "(its neighbours wait for samples it never sent): restart the run, or use --clock realtime");
@@ -241,7 +245,7 @@ int run_agent(const ProcessOptions& options, int id) {
     running.set_kind(wire::RunControl::RUNNING);
     running.set_agent(id);
     running.set_run_id(options.run_id);
-    running.set_start_wall_ns(realtime ? control.start_wall_ns : 0);
+    running.set_start_wall_ns(control.start_wall_ns);
     net.publish(Channel::kControl, id, wire::encode_control(running));
     net.flush();
   }

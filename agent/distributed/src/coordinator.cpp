@@ -413,8 +413,9 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
     }
     std::fprintf(stderr, "coordinator: clock offsets against this host: %s\n", offsets.c_str());
     start_wall_ns = realtime_ns() + (options.clock == Clock::kRealtime ? kRealtimeStartLeadNs : 0);
-    publish_control(net, options.run_id, wire::RunControl::START,
-                    options.clock == Clock::kRealtime ? start_wall_ns : 0);
+    // The virtual clock does not read the start time; an agent that finds it long past knows it
+    // was restarted into a running group.
+    publish_control(net, options.run_id, wire::RunControl::START, start_wall_ns);
     // Scripts that act at a scenario time (deploy/netns/lan.sh's link cuts) read this line.
     std::fprintf(stderr, "coordinator: START%s at wall time %.6f s\n",
                  options.clock == Clock::kRealtime ? ": t = 0" : " (virtual clock)",
