@@ -30,6 +30,7 @@ tasksync_test(control_tests
 tasksync_test(runtime_tests
   runtime/scenario_test.cpp
   runtime/link_health_test.cpp
+  runtime/agent_node_test.cpp
   runtime/simulator_test.cpp
   runtime/paper_claims_test.cpp
   runtime/omni_experiment_test.cpp

@@ -166,8 +166,10 @@ double AgentNode::read_ideal(int slot, double t, double& staleness) {
   staleness = send_time <= 0.0 ? 0.0 : std::abs(send_time - stands_for);
   const long used_step = std::lround(std::floor(std::max(stands_for, 0.0) / scenario_.dt + 1e-6));
   heard_[slot] = hears_us_[slot][used_step % hears_us_[slot].size()];
-  reports_[slot].delay.add(t - stands_for);
-  return t - stands_for;
+  // A stand-in sent after t (a sender ahead of this agent's clock) is used at age 0.
+  const double effective = std::max(0.0, t - stands_for);
+  reports_[slot].delay.add(effective);
+  return effective;
 }
 
 double AgentNode::read_buffered(int slot, double t, double& staleness) {
