@@ -34,8 +34,11 @@ struct ProcessOptions {
   int status_port = -1;
 };
 
-/// The DDS participant lease of every tasksync process [s] (docs/reliability.md).
-inline constexpr double kParticipantLease = 2.0;
+/// The DDS participant lease of every tasksync process [s] (docs/reliability.md): shorter than
+/// DDS's 10 s, so a dead process is forgotten sooner, and longer than the partitions a run should
+/// ride out (a participant forgotten during a cut is found again only by discovery, which took
+/// 1.9 s after a 3 s cut with a 2 s lease).
+inline constexpr double kParticipantLease = 5.0;
 
 /// Transport options for a process with these roles.
 transport::DdsOptions dds_options(const ProcessOptions& options, std::array<bool, transport::kChannelCount> write,
