@@ -148,9 +148,6 @@ class TelemetrySink final : public transport::Sink {
     return {{"changes", graph_changes_}, {"changes_total", graph_changes_total_}, {"links_down_at_end", down}};
   }
 
-  /// The newest step any agent sent, -1 before the first.
-  long newest() const { return newest_; }
-
   long next_step = 0;  ///< first step not yet recorded
   long invalid = 0, dropped = 0;
   std::string failure;
