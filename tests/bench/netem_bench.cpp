@@ -232,8 +232,8 @@ void BM_NodeReceiveFinish(benchmark::State& bench) {
     from1.send_time = from3.send_time = t;
     neighbour_r(t, from1.r);
     neighbour_r(t + 0.5, from3.r);
-    node->receive(from1);
-    node->receive(from3);
+    node->receive(node->slot_of(1), from1);
+    node->receive(node->slot_of(3), from3);
     node->finish_step(k, false, telemetry);
     benchmark::DoNotOptimize(telemetry.tau.data());
     ++k;

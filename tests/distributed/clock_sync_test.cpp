@@ -77,10 +77,12 @@ TEST(ClockSync, SummaryCorrectsLatenciesAndFlagsTheSkewedAgent) {
   for (ClockEstimate& c : clocks) c.add(exchange(0, kMs / 10, kMs / 10, kMs));
   clocks[1] = {};
   clocks[1].add(exchange(5 * kMs, kMs / 10, kMs / 10, kMs));
-  std::vector<LinkLatency> latency;
-  for (const LinkSpec& link : s.links) {
-    const double skew = clocks[link.to].offset - clocks[link.from].offset;  // receiver minus sender
-    latency.push_back({1e-3 + skew, 2e-3 + skew, 3e-3 + skew});
+  std::vector<LinkResult> latency(s.links.size());
+  for (std::size_t k = 0; k < s.links.size(); ++k) {
+    const double skew = clocks[s.links[k].to].offset - clocks[s.links[k].from].offset;  // receiver minus sender
+    latency[k].latency_p50 = 1e-3 + skew;
+    latency[k].latency_p99 = 2e-3 + skew;
+    latency[k].latency_max = 3e-3 + skew;
   }
   std::vector<std::string> warnings;
   const SummaryAdditions keys = clock_summary(s, clocks, true, latency, warnings);

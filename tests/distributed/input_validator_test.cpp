@@ -19,6 +19,7 @@ namespace tasksync {
 namespace {
 
 constexpr std::int64_t kWall = 1'700'000'000'000'000'000;  // a CLOCK_REALTIME stamp [ns]
+constexpr std::int64_t kLatencyNs = 2'000'000;
 
 std::vector<std::uint8_t> bytes_of(const google::protobuf::MessageLite& message) {
   const std::string s = message.SerializeAsString();
@@ -45,10 +46,15 @@ class OutputValidation : public ::testing::Test {
     return m;
   }
 
+  /// Admits `bytes` keyed `key` while the receiver is at step `receiver_step`, taken 2 ms after
+  /// the sender's stamp.
   wire::OutputVerdict check(std::uint32_t key, const std::vector<std::uint8_t>& bytes, long receiver_step = 0) {
-    std::int64_t wall = 0;
-    return validator_.check(key, bytes, receiver_step, sample_, wall);
+    if (node_.step() != receiver_step) {
+      EXPECT_EQ(node_.begin_step(receiver_step, own_), StepStatus::kOk);
+    }
+    return validator_.admit(key, bytes, kWall + kLatencyNs);
   }
+  const RejectCounts<SampleReject>& rejected(int slot) const { return node_.links()[slot].rejected(); }
   /// The reason `bytes` keyed `key` is dropped for, or "accepted".
   std::string verdict(std::uint32_t key, const std::vector<std::uint8_t>& bytes, long receiver_step = 0) {
     const wire::OutputVerdict v = check(key, bytes, receiver_step);
@@ -58,7 +64,7 @@ class OutputValidation : public ::testing::Test {
   Scenario scenario_;
   AgentNode node_;
   wire::OutputValidator validator_;
-  OutputSample sample_;
+  OutputSample own_;
 };
 
 TEST_F(OutputValidation, AcceptsValidSamplesOnTheirLinkAndTheyReachTheNode) {
@@ -71,27 +77,29 @@ TEST_F(OutputValidation, AcceptsValidSamplesOnTheirLinkAndTheyReachTheNode) {
   s.x = Eigen::Vector2d(1.2, 0.9);
   wire::Codec codec;
   const auto encoded = wire::encode_output(s, kWall, codec);
-  std::int64_t wall = 0;
-  const wire::OutputVerdict v =
-      validator_.check(2, std::vector<std::uint8_t>(encoded.begin(), encoded.end()), 0, sample_, wall);
+  const wire::OutputVerdict v = check(2, std::vector<std::uint8_t>(encoded.begin(), encoded.end()));
   ASSERT_TRUE(v.accepted());
-  EXPECT_EQ(node_.sender_id(v.slot), 2);
-  EXPECT_EQ(sample_.sender, 2);
-  EXPECT_EQ(sample_.step, 0);
-  EXPECT_EQ(wall, kWall);
-  EXPECT_TRUE(test::matrices_near(sample_.r, s.r, 0.0));
-  EXPECT_TRUE(test::matrices_near(sample_.x, s.x, 0.0));
-  EXPECT_TRUE(node_.receive(sample_));
+  EXPECT_EQ(node_.links()[v.slot].sender(), 2);
+  const OutputSample& sample = validator_.sample();
+  EXPECT_EQ(sample.sender, 2);
+  EXPECT_EQ(sample.step, 0);
+  EXPECT_EQ(validator_.sample_wall_send_ns(), kWall);
+  EXPECT_TRUE(test::matrices_near(sample.r, s.r, 0.0));
+  EXPECT_TRUE(test::matrices_near(sample.x, s.x, 0.0));
+  EXPECT_EQ(node_.links()[v.slot].newest_step(), 0);  // filed on its link
 
   for (long k = 1; k <= 3; ++k) {
     for (std::uint32_t sender : {2u, 4u}) {
       ASSERT_EQ(verdict(sender, bytes_of(output(sender, k)), k), "accepted") << sender << " step " << k;
-      EXPECT_TRUE(node_.receive(sample_));
     }
   }
-  EXPECT_EQ(node_.link_reports()[0].counts.received + node_.link_reports()[1].counts.received, 7);
+  const LinkResult from_2 = node_.links()[0].result(), from_4 = node_.links()[1].result();
+  EXPECT_EQ(from_2.received + from_4.received, 7);
   EXPECT_TRUE(node_.has_received_through(3));
-  EXPECT_EQ(validator_.rejected(0).total() + validator_.rejected(1).total(), 0);
+  EXPECT_EQ(rejected(0).total() + rejected(1).total(), 0);
+  // Each accepted sample's publish-to-take latency is kept on its link.
+  EXPECT_DOUBLE_EQ(from_2.latency_max, kLatencyNs * 1e-9);
+  EXPECT_NEAR(from_4.latency_p50, kLatencyNs * 1e-9, 0.03 * kLatencyNs * 1e-9);
 }
 
 TEST_F(OutputValidation, RejectsUnknownSendersAndNonNeighboursWithoutALink) {
@@ -101,7 +109,7 @@ TEST_F(OutputValidation, RejectsUnknownSendersAndNonNeighboursWithoutALink) {
   EXPECT_EQ(check(3, bytes_of(output(3, 0))).slot, -1);
   EXPECT_EQ(validator_.rejected_unattributed()[SampleReject::kUnknownSender], 2);
   EXPECT_EQ(validator_.rejected_unattributed()[SampleReject::kNotNeighbour], 2);
-  EXPECT_EQ(validator_.rejected(0).total() + validator_.rejected(1).total(), 0);
+  EXPECT_EQ(rejected(0).total() + rejected(1).total(), 0);
 }
 
 TEST_F(OutputValidation, CapsTheSizeBeforeParsing) {
@@ -131,7 +139,7 @@ TEST_F(OutputValidation, RejectsGarbageAndTruncations) {
   truncated.resize(truncated.size() - 3);
   EXPECT_EQ(verdict(2, truncated), "malformed");
   EXPECT_EQ(verdict(2, {}), "sender_mismatch");  // empty parses, as all defaults: sender 0
-  EXPECT_EQ(validator_.rejected(0)[SampleReject::kMalformed], 2);
+  EXPECT_EQ(rejected(0)[SampleReject::kMalformed], 2);
 }
 
 TEST_F(OutputValidation, RejectsASenderOtherThanTheKey) {
@@ -161,7 +169,7 @@ TEST_F(OutputValidation, RejectsNonFiniteValues) {
   EXPECT_EQ(verdict(2, bytes_of(m)), "non_finite");
   m.set_send_time(nan);
   EXPECT_EQ(verdict(2, bytes_of(m)), "non_finite");
-  EXPECT_EQ(validator_.rejected(0)[SampleReject::kNonFinite], 4);
+  EXPECT_EQ(rejected(0)[SampleReject::kNonFinite], 4);
 }
 
 TEST_F(OutputValidation, RejectsValuesBeyondTheDefaultBound) {
@@ -214,7 +222,7 @@ TEST_F(OutputValidation, RejectsReplayedAndOldSteps) {
   EXPECT_EQ(verdict(2, bytes_of(output(2, 3)), 5), "stale_step");  // older
   EXPECT_EQ(verdict(4, bytes_of(output(4, 3)), 5), "accepted");    // freshness is per link
   EXPECT_EQ(verdict(2, bytes_of(output(2, 6)), 6), "accepted");
-  EXPECT_EQ(validator_.rejected(0)[SampleReject::kStaleStep], 2);
+  EXPECT_EQ(rejected(0)[SampleReject::kStaleStep], 2);
 }
 
 TEST_F(OutputValidation, RejectsOldSendTimesAndTimesThatAreNotTheStep) {
@@ -246,11 +254,11 @@ TEST_F(OutputValidation, CountsEveryDropOnItsLinkByReason) {
     accepted += send(4, bytes_of(output(4, k)), k);
   }
   EXPECT_EQ(accepted, 100);
-  const RejectCounts<SampleReject>& on_2 = validator_.rejected(0);
+  const RejectCounts<SampleReject>& on_2 = rejected(0);
   EXPECT_EQ(on_2[SampleReject::kStaleStep], 50);
   EXPECT_EQ(on_2[SampleReject::kMalformed], 50);
   EXPECT_EQ(on_2.total(), 100);
-  EXPECT_EQ(validator_.rejected(1).total(), 0);
+  EXPECT_EQ(rejected(1).total(), 0);
   EXPECT_EQ(validator_.rejected_unattributed()[SampleReject::kNotNeighbour], 50);
   EXPECT_EQ(accepted + on_2.total() + validator_.rejected_unattributed().total(), static_cast<long>(messages));
 }
@@ -261,10 +269,9 @@ TEST_F(OutputValidation, LogsTheFirstDropOfEachReasonThenAtALimitedRate) {
   std::FILE* log = open_memstream(&text, &size);
   ASSERT_NE(log, nullptr);
   wire::OutputValidator validator(scenario_, node_, log);
-  std::int64_t wall = 0;
   for (int i = 0; i < 100; ++i) {
-    validator.check(2, std::vector<std::uint8_t>{0xff, 0xff, 0xff, 0xff, 0x0f}, 0, sample_, wall);
-    validator.check(9, bytes_of(output(9, 0)), 0, sample_, wall);
+    validator.admit(2, std::vector<std::uint8_t>{0xff, 0xff, 0xff, 0xff, 0x0f}, kWall);
+    validator.admit(9, bytes_of(output(9, 0)), kWall);
   }
   std::fclose(log);
   const std::string logged(text, size);
@@ -275,7 +282,7 @@ TEST_F(OutputValidation, LogsTheFirstDropOfEachReasonThenAtALimitedRate) {
   const auto lines = std::count(logged.begin(), logged.end(), '\n');
   EXPECT_GE(lines, 2);
   EXPECT_LT(lines, 20) << logged;
-  EXPECT_EQ(validator.rejected(0)[SampleReject::kMalformed], 100);  // every one counted
+  EXPECT_EQ(rejected(0)[SampleReject::kMalformed], 100);  // every one counted
   EXPECT_EQ(validator.rejected_unattributed()[SampleReject::kUnknownSender], 100);
 }
 

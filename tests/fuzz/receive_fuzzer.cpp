@@ -1,5 +1,5 @@
 // libFuzzer target over an agent's receive path (docs/reliability.md, "Fuzzing"): bytes as DDS
-// hands them over -> OutputValidator / ControlValidator -> AgentNode::receive -> link model, shim
+// hands them over -> OutputValidator / ControlValidator -> IncomingLink::receive -> link model, shim
 // and jitter buffer -> the sync law, stepped as the real-time clock steps it (whatever arrived).
 // Input format: fuzz_input.hpp. Each input gets a fresh receiver, so a crash replays from its
 // input alone. Besides what ASan and UBSan catch, it checks what validation promises the
@@ -17,6 +17,9 @@
 namespace {
 
 using namespace tasksync;
+
+/// When every message is taken (CLOCK_REALTIME) [ns]: only the latency statistics read it.
+constexpr std::int64_t kTakenNs = 1'700'000'000'000'000'000;
 
 const Scenario& fuzz_scenario() {
   static const Scenario scenario = load_scenario(TASKSYNC_FUZZ_SCENARIO);
@@ -36,30 +39,32 @@ class Receiver {
       : s_(s),
         node_(s, index),
         outputs_(s, node_, nullptr),
-        control_(s, fuzz::kRunId, true, "fuzz", nullptr),
-        last_step_(node_.incoming_links().size(), -1) {
+        control_(s, fuzz::kRunId, true, "fuzz", nullptr) {
     running_ = node_.begin_step(0, own_) == StepStatus::kOk;
   }
 
   void output(std::uint32_t key, std::span<const std::uint8_t> bytes) {
     ++messages_;
-    std::int64_t wall_send_ns = 0;
-    const wire::OutputVerdict verdict = outputs_.check(key, bytes, node_.step(), sample_, wall_send_ns);
+    const long newest = [&] {
+      const int slot = node_.slot_of(static_cast<int>(key));
+      return slot < 0 ? -1L : node_.links()[slot].newest_step();
+    }();
+    const wire::OutputVerdict verdict = outputs_.admit(key, bytes, kTakenNs);
     if (!verdict.accepted()) return;
     ++accepted_;
-    require(verdict.slot >= 0 && verdict.slot < static_cast<int>(last_step_.size()), "accepted on no link");
-    require(node_.sender_id(verdict.slot) == sample_.sender && sample_.sender == static_cast<int>(key),
+    const OutputSample& sample = outputs_.sample();
+    require(verdict.slot >= 0 && verdict.slot < static_cast<int>(node_.links().size()), "accepted on no link");
+    require(node_.links()[verdict.slot].sender() == sample.sender && sample.sender == static_cast<int>(key),
             "accepted from another sender than the link's");
     const int m = s_.trajectory.dim();
-    require(sample_.r.size() == m && sample_.x.size() == m, "accepted the wrong dimension");
-    require(sample_.r.allFinite() && sample_.x.allFinite() && std::isfinite(sample_.send_time), "accepted non-finite");
-    require(sample_.r.cwiseAbs().maxCoeff() <= s_.wire_max_abs_value &&
-                sample_.x.cwiseAbs().maxCoeff() <= s_.wire_max_abs_value,
+    require(sample.r.size() == m && sample.x.size() == m, "accepted the wrong dimension");
+    require(sample.r.allFinite() && sample.x.allFinite() && std::isfinite(sample.send_time), "accepted non-finite");
+    require(sample.r.cwiseAbs().maxCoeff() <= s_.wire_max_abs_value &&
+                sample.x.cwiseAbs().maxCoeff() <= s_.wire_max_abs_value,
             "accepted beyond the bound");
-    require(sample_.step > last_step_[verdict.slot] && sample_.step <= s_.steps(), "accepted a stale or late step");
-    require(wall_send_ns > 0, "accepted a wall stamp that is no CLOCK_REALTIME time");
-    last_step_[verdict.slot] = sample_.step;
-    require(node_.receive(sample_), "the node refused an accepted sample");
+    require(sample.step > newest && sample.step <= s_.steps(), "accepted a stale or late step");
+    require(outputs_.sample_wall_send_ns() > 0, "accepted a wall stamp that is no CLOCK_REALTIME time");
+    require(node_.links()[verdict.slot].newest_step() == sample.step, "the node did not file an accepted sample");
   }
 
   void control(std::uint32_t key, std::span<const std::uint8_t> bytes) {
@@ -86,7 +91,7 @@ class Receiver {
 
   void check_counts() const {
     long rejected = outputs_.rejected_unattributed().total() + control_.rejected().total();
-    for (std::size_t slot = 0; slot < last_step_.size(); ++slot) rejected += outputs_.rejected(static_cast<int>(slot)).total();
+    for (const IncomingLink& link : node_.links()) rejected += link.rejected().total();
     require(accepted_ + rejected == messages_, "a message neither accepted nor counted");
   }
 
@@ -95,8 +100,7 @@ class Receiver {
   AgentNode node_;
   wire::OutputValidator outputs_;
   wire::ControlValidator control_;
-  std::vector<long> last_step_;  ///< per link: the newest step accepted
-  OutputSample own_, sample_;
+  OutputSample own_;
   StepTelemetry telemetry_;
   wire::RunControl message_;
   long messages_ = 0, accepted_ = 0;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <random>
 
+#include "tasksync/netem/delay_statistics.hpp"
 #include "tasksync/netem/shim.hpp"
 
 namespace tasksync::netem {
@@ -37,7 +38,7 @@ TEST(Shim, RefusesBeyondCapacity) {
 
 /// Feeds 5000 samples with random delays (reordering), duplicates and losses through the shim into
 /// a buffer, reading it every step; checks the properties the controller relies on. Returns the
-/// buffer's largest dT^/dt.
+/// largest dT^/dt of what was read.
 double check_properties(const JitterBufferOptions& options, unsigned seed) {
   std::mt19937 engine(seed);
   std::normal_distribution<double> jitter(0.0, 0.02);
@@ -47,6 +48,7 @@ double check_properties(const JitterBufferOptions& options, unsigned seed) {
   JitterBuffer<double> buffer(options, kCapacity);
   double last_send_time_read = -1.0;
   long read_ok = 0;
+  MaxRate rate;
   for (long k = 0; k < 5000; ++k) {
     const double t = k * kDt;
     if (u(engine) > 0.05) {  // 5 % lost
@@ -57,6 +59,7 @@ double check_properties(const JitterBufferOptions& options, unsigned seed) {
     shim.release(t, [&](const TimedSample<double>& s) { buffer.push(s.step, s.send_time, s.value, t); });
     double value = 0.0, delay = 0.0;
     if (!buffer.read(t, value, delay)) continue;
+    rate.add(t, delay);
     EXPECT_LE(buffer.samples_held(), kCapacity);
     ++read_ok;
     // The value read stands for send time t - delay (value = send time, linear in time).
@@ -68,7 +71,7 @@ double check_properties(const JitterBufferOptions& options, unsigned seed) {
   }
   EXPECT_GT(read_ok, 4500);
   EXPECT_LE(shim.held(), 2 * kCapacity);
-  return buffer.max_rate();
+  return rate.max();
 }
 
 // Never going back in send time means T^ grows at most as fast as time: dT^/dt <= 1.
@@ -131,12 +134,15 @@ TEST(JitterBuffer, ArrivalOrderReceiverGoesBackInSendTime) {
   o.arrival_order = true;
   JitterBuffer<double> buffer(o, 8);
   double value = 0, delay = 0;
+  MaxRate rate;
   buffer.push(9, 0.009, 9, 0.2);
   ASSERT_TRUE(buffer.read(0.2, value, delay));
+  rate.add(0.2, delay);
   buffer.push(4, 0.004, 4, 0.201);  // a reordered, older sample arrives after a newer one
   ASSERT_TRUE(buffer.read(0.201, value, delay));
+  rate.add(0.201, delay);
   EXPECT_EQ(value, 4);
-  EXPECT_GT(buffer.max_rate(), 1.0);  // T^ jumped by 6 ms in 1 ms: eq. 22 broken
+  EXPECT_GT(rate.max(), 1.0);  // T^ jumped by 6 ms in 1 ms: eq. 22 broken
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ TEST(AgentNode, AStandInFromAheadOfTheClockIsUsedAtAgeZero) {
   ASSERT_EQ(node.begin_step(10, own), StepStatus::kOk);
   AgentNode sender(s, 1);
   ASSERT_EQ(sender.begin_step(500, ahead), StepStatus::kOk);
-  ASSERT_TRUE(node.receive(ahead));
+  node.receive(node.slot_of(sender.id()), ahead);
   node.finish_step(10, true, telemetry);
   EXPECT_EQ(telemetry.effective_delay[0], 0.0);
   EXPECT_GT(telemetry.link_weight[0], 0.0);  // arrived, so the edge is live
@@ -41,7 +41,7 @@ TEST(AgentNode, AJoiningNodeHearsNobodyUntilItIsOnItsPath) {
   ASSERT_EQ(starting.begin_step(0, out), StepStatus::kOk);
   EXPECT_TRUE(starting.in_graph());
   EXPECT_EQ(out.hears_count, 2);
-  EXPECT_TRUE(hears(out, starting.sender_id(0)) && hears(out, starting.sender_id(1)));
+  EXPECT_TRUE(hears(out, starting.links()[0].sender()) && hears(out, starting.links()[1].sender()));
 
   AgentNode joining(s, 0, /*joining=*/true);
   ASSERT_EQ(joining.begin_step(0, out), StepStatus::kOk);  // q0 is far off Xd(0)
@@ -57,7 +57,7 @@ TEST(AgentNode, AJoiningNodeHearsNobodyUntilItIsOnItsPath) {
   ASSERT_EQ(entering.begin_step(0, out), StepStatus::kOk);
   EXPECT_TRUE(entering.in_graph());
   EXPECT_EQ(out.hears_count, 0);
-  EXPECT_EQ(entering.link_health(0).state(), LinkState::kDropped);
+  EXPECT_EQ(entering.links()[0].health().state(), LinkState::kDropped);
 }
 
 }  // namespace

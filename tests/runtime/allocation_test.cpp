@@ -37,9 +37,7 @@ long allocations_per_500_steps(const std::string& scenario) {
   std::vector<StepTelemetry> telemetry(nodes.size());
   auto step = [&](long k) {
     for (size_t i = 0; i < nodes.size(); ++i) EXPECT_EQ(nodes[i]->begin_step(k, outputs[i]), StepStatus::kOk);
-    for (const OutputSample& out : outputs) {
-      for (auto& node : nodes) node->receive(out);
-    }
+    for (auto& node : nodes) node->receive_all(outputs);
     for (size_t i = 0; i < nodes.size(); ++i) {
       EXPECT_TRUE(nodes[i]->has_inputs_for(k));
       nodes[i]->finish_step(k, false, telemetry[i]);
@@ -72,21 +70,17 @@ TEST(Allocation, ValidatedReceivePathDoesNotAllocate) {
   wire::Codec codec;
   std::vector<OutputSample> outputs(nodes.size());
   std::vector<StepTelemetry> telemetry(nodes.size());
-  OutputSample decoded;
+  constexpr std::int64_t kWall = 1'700'000'000'000'000'000;  // a CLOCK_REALTIME stamp [ns]
   long accepted = 0;
   auto step = [&](long k) {
     for (size_t i = 0; i < nodes.size(); ++i) ASSERT_EQ(nodes[i]->begin_step(k, outputs[i]), StepStatus::kOk);
-    for (size_t slot = 0; slot < receiver.incoming_links().size(); ++slot) {
-      const OutputSample& out = outputs[s.links[receiver.incoming_links()[slot]].from];
-      std::int64_t wall = 0;
-      const auto bytes = wire::encode_output(out, 1'700'000'000'000'000'000, codec);
-      ASSERT_TRUE(validator.check(static_cast<std::uint32_t>(out.sender), bytes, k, decoded, wall).accepted());
+    for (const IncomingLink& link : receiver.links()) {
+      const OutputSample& out = outputs[link.sender_index()];
+      const auto bytes = wire::encode_output(out, kWall, codec);
+      ASSERT_TRUE(validator.admit(static_cast<std::uint32_t>(out.sender), bytes, kWall + 20'000).accepted());
       ++accepted;
-      receiver.receive(decoded);
     }
-    for (const OutputSample& out : outputs) {
-      for (size_t i = 1; i < nodes.size(); ++i) nodes[i]->receive(out);
-    }
+    for (size_t i = 1; i < nodes.size(); ++i) nodes[i]->receive_all(outputs);
     for (size_t i = 0; i < nodes.size(); ++i) nodes[i]->finish_step(k, false, telemetry[i]);
   };
   step(0);
@@ -95,7 +89,7 @@ TEST(Allocation, ValidatedReceivePathDoesNotAllocate) {
   for (long k = 1; k <= 500; ++k) step(k);
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_EQ(accepted, 501 * static_cast<long>(receiver.incoming_links().size()));
+  EXPECT_EQ(accepted, 501 * static_cast<long>(receiver.links().size()));
 }
 
 TEST(Allocation, CounterSeesAllocations) {  // the instrument works

@@ -38,28 +38,14 @@ constexpr double kVirtualLostGrace = 2.0;
 /// How long a real-time agent waits for its neighbours' last samples after its own last step.
 constexpr auto kRealtimeDrainGrace = std::chrono::milliseconds(200);
 
-/// Files the neighbour outputs that pass validation into the node (the rest is counted by the
-/// validator). Per incoming link it measures the latency from the sender's publish to this take
-/// (CLOCK_REALTIME; it includes the wait for this agent's next take).
+/// Hands each neighbour output to the node's receive gate, stamped with when it was taken.
 class OutputSink final : public transport::Sink {
  public:
-  OutputSink(const Scenario& scenario, AgentNode& node)
-      : validator(scenario, node), latency(node.incoming_links().size()), node_(node) {}
-
+  OutputSink(const Scenario& scenario, AgentNode& node) : validator(scenario, node) {}
   void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
-    std::int64_t wall_send_ns = 0;
-    const wire::OutputVerdict verdict = validator.check(key, bytes, node_.step(), sample_, wall_send_ns);
-    if (!verdict.accepted()) return;
-    latency[verdict.slot].add(static_cast<double>(realtime_ns() - wall_send_ns) * 1e-9);
-    node_.receive(sample_);
+    validator.admit(key, bytes, realtime_ns());
   }
-
   wire::OutputValidator validator;
-  std::vector<netem::DelayStatistics> latency;
-
- private:
-  AgentNode& node_;
-  OutputSample sample_;
 };
 
 /// Collects run-control messages of this run, and the coordinator's clock probes for this agent.
@@ -109,7 +95,7 @@ std::string lost_neighbour(transport::Transport& net, const AgentNode& node, std
     } else if (lost_since[slot] < 0.0) {
       lost_since[slot] = now;
     } else if (now - lost_since[slot] > kVirtualLostGrace) {
-      return "neighbour " + std::to_string(node.sender_id(static_cast<int>(slot))) + " is gone (DDS liveliness lost " +
+      return "neighbour " + std::to_string(node.links()[slot].sender()) + " is gone (DDS liveliness lost " +
              std::to_string(status.liveliness_lost) + " time(s))";
     }
   }
@@ -160,9 +146,7 @@ int run_agent(const ProcessOptions& options, int id) {
   // real time, where samples come at the period.
   dds.output_liveliness_lease = scenario.failure.liveliness_lease;
   if (options.clock == Clock::kRealtime) dds.output_deadline = scenario.failure.deadline;
-  for (std::size_t slot = 0; slot < node_ptr->incoming_links().size(); ++slot) {
-    dds.output_subscriptions.push_back(node_ptr->sender_id(static_cast<int>(slot)));
-  }
+  for (const IncomingLink& link : node_ptr->links()) dds.output_subscriptions.push_back(link.sender());
   int out_degree = 0;
   for (const LinkSpec& link : scenario.links) out_degree += link.from == index ? 1 : 0;
   transport::DdsTransport net(with_security(dds, scenario, agent_identity(id)));
@@ -192,7 +176,7 @@ int run_agent(const ProcessOptions& options, int id) {
                   wire::encode_control(clock_reply(control.probe, control.probe_taken_ns, realtime_ns())));
       net.flush();
     }
-    const int in_degree = static_cast<int>(node_ptr->incoming_links().size());
+    const int in_degree = static_cast<int>(node_ptr->links().size());
     if (!ready_sent && !control.started && net.matched_writers(Channel::kOutput) >= in_degree &&
         net.matched_readers(Channel::kOutput) >= out_degree && net.matched_readers(Channel::kTelemetry) >= 1) {
       wire::RunControl ready;
@@ -207,7 +191,7 @@ int run_agent(const ProcessOptions& options, int id) {
     if (std::chrono::steady_clock::now() > give_up_at) {
       fail(ready_sent ? "no START from the coordinator"
                       : "discovery incomplete: matched " + std::to_string(net.matched_writers(Channel::kOutput)) +
-                            " of " + std::to_string(node_ptr->incoming_links().size()) + " neighbours' outputs, " +
+                            " of " + std::to_string(node_ptr->links().size()) + " neighbours' outputs, " +
                             std::to_string(net.matched_readers(Channel::kTelemetry)) + " coordinator");
       return 1;
     }
@@ -262,7 +246,7 @@ int run_agent(const ProcessOptions& options, int id) {
   StepTelemetry telemetry;
   long sent = 0;
   long telemetry_unsent = 0;
-  const std::size_t in_degree = node.incoming_links().size();
+  const std::size_t in_degree = node.links().size();
   std::vector<transport::SenderStatus> senders(in_degree);
   std::vector<double> lost_since(in_degree, -1.0);  ///< virtual clock: when liveliness went [s]
   for (long k = first_step; k <= steps && report.ok(); ++k) {
@@ -289,7 +273,7 @@ int run_agent(const ProcessOptions& options, int id) {
     // (equal to `sim`): there liveliness only ends a wait that can no longer succeed.
     for (std::size_t slot = 0; slot < in_degree; ++slot) {
       senders[slot] = net.sender_status(slot);
-      if (realtime) node.set_sender_alive(static_cast<int>(slot), senders[slot].alive);
+      if (realtime) node.link(static_cast<int>(slot)).set_sender_alive(senders[slot].alive);
     }
     if (!realtime) {
       // Virtual clock: wait on the transport for the samples the link model says have arrived.
@@ -343,31 +327,13 @@ int run_agent(const ProcessOptions& options, int id) {
   report.set_sent(sent);
   wire::put_counts(outputs.validator.rejected_unattributed(), *report.mutable_outputs_rejected_unattributed());
   wire::put_counts(control.validator.rejected(), *report.mutable_control_rejected());
-  for (std::size_t slot = 0; slot < node.incoming_links().size(); ++slot) {
-    const LinkResult r = node.link_result(static_cast<int>(slot), 0);
+  for (std::size_t slot = 0; slot < node.links().size(); ++slot) {
+    LinkResult result = node.links()[slot].result();
+    result.dds = LinkResult::Dds{senders[slot].deadline_missed, senders[slot].liveliness_lost};
     wire::LinkStats* link = report.add_links();
-    link->set_from(node.sender_id(static_cast<int>(slot)));
+    link->set_from(node.links()[slot].sender());
     link->set_to(id);
-    link->set_received(r.counts.received);
-    link->set_late_dropped(r.counts.late_dropped);
-    link->set_duplicates(r.counts.duplicates);
-    const RejectCounts<SampleReject>& invalid = outputs.validator.rejected(static_cast<int>(slot));
-    link->set_invalid(invalid.total());
-    wire::put_counts(invalid, *link->mutable_invalid_by_reason());
-    link->set_latency_p50(outputs.latency[slot].quantile(0.5));
-    link->set_latency_p99(outputs.latency[slot].quantile(0.99));
-    link->set_latency_max(outputs.latency[slot].max());
-    link->set_effective_p50(r.effective_p50);
-    link->set_effective_max(r.effective_max);
-    link->set_effective_rate_max(r.effective_rate_max);
-    link->set_gaps(r.gaps);
-    link->set_reordered(r.counts.reordered);
-    link->set_delay_p50(r.delay_p50);
-    link->set_delay_p99(r.delay_p99);
-    link->set_delay_max(r.delay_max);
-    wire::put_health(r.health, *link->mutable_health());
-    link->mutable_health()->set_dds_deadline_missed(senders[slot].deadline_missed);
-    link->mutable_health()->set_dds_liveliness_lost(senders[slot].liveliness_lost);
+    wire::put_link(result, *link);
   }
   if (realtime) {
     wire::LoopStats* loop = report.mutable_loop();

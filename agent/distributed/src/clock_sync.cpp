@@ -1,6 +1,7 @@
 #include "tasksync/distributed/clock_sync.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -97,7 +98,7 @@ std::vector<ClockEstimate> probe_clocks(transport::Transport& net, const std::st
 }
 
 SummaryAdditions clock_summary(const Scenario& s, const std::vector<ClockEstimate>& clocks, bool probed,
-                               const std::vector<LinkLatency>& latency, std::vector<std::string>& warnings) {
+                               const std::vector<LinkResult>& links, std::vector<std::string>& warnings) {
   const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   const auto ms = [](double seconds) {
     char text[32];
@@ -110,7 +111,7 @@ SummaryAdditions clock_summary(const Scenario& s, const std::vector<ClockEstimat
     const LinkSpec& link = s.links[k];
     // Receiver's stamp minus sender's: the true latency plus (offset_to - offset_from).
     const double correction = clocks[link.to].offset - clocks[link.from].offset;
-    const LinkLatency& raw = latency[k];
+    const std::array<double, 3> raw{links[k].latency_p50, links[k].latency_p99, links[k].latency_max};
     out.links.push_back({{"clock_offset_correction", number(correction)},
                          {"network_latency_corrected_p50", number(raw[0] - correction)},
                          {"network_latency_corrected_p99", number(raw[1] - correction)},

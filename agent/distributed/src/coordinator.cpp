@@ -41,12 +41,11 @@ class TelemetrySink final : public transport::Sink {
  public:
   TelemetrySink(const Scenario& s, RunRecorder& recorder, bool realtime)
       : s_(s), recorder_(recorder), n_(s.agents.size()), capacity_(history_capacity(s)), slots_(capacity_ * n_),
-        has_(capacity_ * n_, false), filled_(capacity_, 0), reports_(n_), incoming_(n_), last_heard_(n_),
+        has_(capacity_ * n_, false), filled_(capacity_, 0), reports_(n_), graph_(s.graph()), last_heard_(n_),
         gaps_(n_), realtime_(realtime), lag_(realtime ? std::min<long>(static_cast<long>(capacity_) - 1, std::lround(1.0 / s.dt))
                                  : static_cast<long>(capacity_)),
         live_(s.links.size(), -1) {
     effective_now.assign(s.links.size(), std::nan(""));
-    for (std::size_t l = 0; l < s.links.size(); ++l) incoming_[s.links[l].to].push_back(static_cast<int>(l));
   }
 
   void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
@@ -67,7 +66,7 @@ class TelemetrySink final : public transport::Sink {
       return;
     }
     for (const wire::StepTelemetry& m : codec_.telemetry.batch().steps()) {
-      if (wire::decode_step(m, s_, step_)) file(step_); else ++invalid;
+      if (wire::decode_step(m, s_, graph_, step_)) file(step_); else ++invalid;
     }
   }
 
@@ -98,9 +97,10 @@ class TelemetrySink final : public transport::Sink {
     }
     slots_[slot] = step;
     has_[slot] = true;
-    for (std::size_t link = 0; link < incoming_[agent].size(); ++link) {
-      effective_now[incoming_[agent][link]] = step.effective_delay[static_cast<int>(link)];
-      track_live_graph(incoming_[agent][link], step.link_weight[static_cast<int>(link)] > 0.0, step.t);
+    const std::vector<int>& incoming = graph_.incoming(agent);
+    for (std::size_t slot = 0; slot < incoming.size(); ++slot) {
+      effective_now[incoming[slot]] = step.effective_delay[static_cast<int>(slot)];
+      track_live_graph(incoming[slot], step.link_weight[static_cast<int>(slot)] > 0.0, step.t);
     }
     ++filled_[step.step % capacity_];
     while (!resuming_ && next_step <= newest_ && filled_[next_step % capacity_] == n_) record_next();
@@ -237,7 +237,7 @@ class TelemetrySink final : public transport::Sink {
   std::vector<bool> has_;  ///< per ring slot and agent: its step arrived
   std::vector<std::size_t> filled_;
   std::vector<std::optional<wire::AgentReport>> reports_;
-  std::vector<std::vector<int>> incoming_;  ///< per agent: its incoming link indices, in order
+  CommunicationGraph graph_;
   std::vector<std::chrono::steady_clock::time_point> last_heard_;  ///< per agent: its newest telemetry
   std::vector<std::vector<std::pair<double, double>>> gaps_;
   bool realtime_;
@@ -296,6 +296,16 @@ void publish_control(transport::Transport& net, const std::string& run_id, wire:
   m.set_reason(reason);
   net.publish(Channel::kControl, 0, wire::encode_control(m));
   net.flush();
+}
+
+/// The scenario index of link from -> to (agent ids), or -1.
+int link_index(const Scenario& s, std::uint32_t from, std::uint32_t to) {
+  for (std::size_t k = 0; k < s.links.size(); ++k) {
+    if (s.agents[s.links[k].from].id == static_cast<int>(from) && s.agents[s.links[k].to].id == static_cast<int>(to)) {
+      return static_cast<int>(k);
+    }
+  }
+  return -1;
 }
 
 /// The live view: JSON for /status, Prometheus text for /metrics.
@@ -467,42 +477,17 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   // Input validation's drops that belong to no link (docs/reliability.md).
   nlohmann::json rejected_outputs = nlohmann::json::object();
   nlohmann::json rejected_control = {{"coordinator", ready.validator.rejected().to_json()}};
-  std::vector<LinkLatency> latency(scenario.links.size(), {NAN, NAN, NAN});  // NaN: no report
-  std::vector<nlohmann::json> dds_health(scenario.links.size(), nlohmann::json::object());
   nlohmann::json telemetry_unsent = nlohmann::json::object();
   std::vector<std::string> warnings;
   for (const auto& report : telemetry.reports()) {
     if (!report) continue;
     for (const wire::LinkStats& l : report->links()) {
-      for (std::size_t k = 0; k < scenario.links.size(); ++k) {
-        const LinkSpec& spec = scenario.links[k];
-        if (scenario.agents[spec.from].id != static_cast<int>(l.from()) ||
-            scenario.agents[spec.to].id != static_cast<int>(l.to())) continue;
-        const auto& sender = telemetry.reports()[spec.from];
-        LinkResult r;
-        r.counts.sent = sender ? static_cast<long>(sender->sent()) : 0;
-        r.counts.received = static_cast<long>(l.received());
-        r.counts.lost = std::max(0L, r.counts.sent - r.counts.received);
-        r.counts.late_dropped = static_cast<long>(l.late_dropped());
-        r.counts.duplicates = static_cast<long>(l.duplicates());
-        r.counts.invalid.add_named(l.invalid_by_reason());
-        r.counts.reordered = static_cast<long>(l.reordered());
-        r.delay_p50 = l.delay_p50();
-        r.delay_p99 = l.delay_p99();
-        r.delay_max = l.delay_max();
-        r.latency_p50 = l.latency_p50();
-        r.latency_p99 = l.latency_p99();
-        r.latency_max = l.latency_max();
-        latency[k] = {r.latency_p50, r.latency_p99, r.latency_max};
-        r.effective_p50 = l.effective_p50();
-        r.effective_max = l.effective_max();
-        r.effective_rate_max = l.effective_rate_max();
-        r.gaps = static_cast<long>(l.gaps());
-        r.health = wire::get_health(l.health());
-        recorder.set_link_result(static_cast<int>(k), r);
-        dds_health[k] = {{"dds_deadline_missed", l.health().dds_deadline_missed()},
-                         {"dds_liveliness_lost", l.health().dds_liveliness_lost()}};
-      }
+      const int link = link_index(scenario, l.from(), l.to());
+      if (link < 0) continue;
+      LinkResult result = wire::get_link(l);
+      const auto& sender = telemetry.reports()[scenario.links[link].from];
+      result.sent = sender ? static_cast<long>(sender->sent()) : 0;
+      recorder.set_link_result(link, result);
     }
     if (report->telemetry_unsent() > 0) {
       warnings.push_back("agent " + std::to_string(report->agent()) + " dropped " +
@@ -537,9 +522,8 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   run_keys["rejected"] = {{"outputs_unattributed", rejected_outputs}, {"control", rejected_control}};
   if (options.clock == Clock::kRealtime && start_wall_ns > 0) run_keys["start_wall_time"] = start_wall_ns * 1e-9;
   run_keys["telemetry_unsent"] = telemetry_unsent;
-  SummaryAdditions additions = clock_summary(scenario, clocks, start_wall_ns > 0 && !resumed, latency, warnings);
-  additions.links.resize(scenario.links.size(), nlohmann::json::object());
-  for (std::size_t k = 0; k < scenario.links.size(); ++k) additions.links[k].update(dds_health[k]);
+  const SummaryAdditions additions = clock_summary(scenario, clocks, start_wall_ns > 0 && !resumed,
+                                                   recorder.metrics().link_results(), warnings);
   nlohmann::json gaps = nlohmann::json::object();
   for (std::size_t a = 0; a < scenario.agents.size(); ++a) {
     if (telemetry.gaps()[a].empty()) continue;

@@ -29,26 +29,18 @@ double time_tolerance(double dt) { return 1e-6 * dt; }
 
 std::size_t output_size_cap(int task_dim) { return max_output_bytes(task_dim) + 64; }
 
-OutputValidator::OutputValidator(const Scenario& scenario, const AgentNode& node, std::FILE* log)
+OutputValidator::OutputValidator(const Scenario& scenario, AgentNode& node, std::FILE* log)
     : scenario_(scenario),
+      node_(node),
       name_("agent " + std::to_string(node.id())),
       log_file_(log),
       size_cap_(output_size_cap(scenario.trajectory.dim())),
       task_dim_(scenario.trajectory.dim()),
-      max_lead_(static_cast<long>(history_capacity(scenario))) {
-  for (std::size_t slot = 0; slot < node.incoming_links().size(); ++slot) {
-    links_.emplace_back();
-    links_.back().sender = static_cast<std::uint32_t>(node.sender_id(static_cast<int>(slot)));
-  }
-}
+      max_lead_(static_cast<long>(history_capacity(scenario))) {}
 
-OutputVerdict OutputValidator::check(std::uint32_t key, std::span<const std::uint8_t> bytes, long receiver_step,
-                                     OutputSample& out, std::int64_t& wall_send_ns) {
+OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t taken_ns) {
   // The envelope key names the link, so even a message that does not parse is counted on it.
-  int slot = -1;
-  for (std::size_t s = 0; s < links_.size(); ++s) {
-    if (links_[s].sender == key) slot = static_cast<int>(s);
-  }
+  const int slot = node_.slot_of(static_cast<int>(key));
   if (slot < 0) {
     return drop(-1, agent_index(scenario_, key) < 0 ? SampleReject::kUnknownSender : SampleReject::kNotNeighbour, key,
                 bytes.size());
@@ -57,28 +49,26 @@ OutputVerdict OutputValidator::check(std::uint32_t key, std::span<const std::uin
   if (!message_.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
     return drop(slot, SampleReject::kMalformed, key, bytes.size());
   }
-  Link& link = links_[slot];
-  if (const auto reason = check_fields(link, key, receiver_step)) return drop(slot, *reason, key, bytes.size());
+  IncomingLink& link = node_.link(slot);
+  if (const auto reason = check_fields(link, key)) return drop(slot, *reason, key, bytes.size());
 
-  out.sender = static_cast<int>(key);
-  out.step = static_cast<long>(message_.step());
-  out.send_time = message_.send_time();
-  out.r.resize(task_dim_);
-  out.x.resize(task_dim_);
+  sample_.sender = static_cast<int>(key);
+  sample_.step = static_cast<long>(message_.step());
+  sample_.send_time = message_.send_time();
+  sample_.r.resize(task_dim_);
+  sample_.x.resize(task_dim_);
   for (int i = 0; i < task_dim_; ++i) {
-    out.r[i] = message_.r(i);
-    out.x[i] = message_.x(i);
+    sample_.r[i] = message_.r(i);
+    sample_.x[i] = message_.x(i);
   }
-  out.hears_count = message_.hears_size();
-  for (int i = 0; i < out.hears_count; ++i) out.hears[i] = static_cast<int>(message_.hears(i));
-  wall_send_ns = message_.wall_send_ns();
-  link.last_step = out.step;
-  link.last_send_time = out.send_time;
+  sample_.hears_count = message_.hears_size();
+  for (int i = 0; i < sample_.hears_count; ++i) sample_.hears[i] = static_cast<int>(message_.hears(i));
+  link.add_latency(static_cast<double>(taken_ns - message_.wall_send_ns()) * 1e-9);
+  node_.receive(slot, sample_);
   return {slot, std::nullopt};
 }
 
-std::optional<SampleReject> OutputValidator::check_fields(const Link& link, std::uint32_t key,
-                                                          long receiver_step) const {
+std::optional<SampleReject> OutputValidator::check_fields(const IncomingLink& link, std::uint32_t key) const {
   const AgentOutput& m = message_;
   if (m.sender() != key) return SampleReject::kSenderMismatch;
   if (m.r_size() != task_dim_ || m.x_size() != task_dim_ || m.hears_size() > kMaxIncomingLinks) {
@@ -96,17 +86,21 @@ std::optional<SampleReject> OutputValidator::check_fields(const Link& link, std:
   if (m.wall_send_ns() <= 0) return SampleReject::kBadWallStamp;
   // A neighbour is never further ahead than the node's history holds (history_capacity); a step
   // beyond that would otherwise make every later, genuine sample of the link look stale.
-  const long reach = std::min(scenario_.steps(), std::max(receiver_step, 0L) + max_lead_);
+  const long reach = std::min(scenario_.steps(), std::max(node_.step(), 0L) + max_lead_);
   if (m.step() > static_cast<std::uint64_t>(reach)) return SampleReject::kStepOutOfRange;
   const long step = static_cast<long>(m.step());
-  if (step <= link.last_step) return SampleReject::kStaleStep;
-  if (!(m.send_time() > link.last_send_time)) return SampleReject::kStaleSendTime;
+  if (step <= link.newest_step()) return SampleReject::kStaleStep;
+  if (!(m.send_time() > link.newest_send_time())) return SampleReject::kStaleSendTime;
   if (std::abs(m.send_time() - step * scenario_.dt) > time_tolerance(scenario_.dt)) return SampleReject::kTimeMismatch;
   return std::nullopt;
 }
 
 OutputVerdict OutputValidator::drop(int slot, SampleReject reason, std::uint32_t key, std::size_t size) {
-  (slot < 0 ? unattributed_ : links_[slot].rejected).add(reason);
+  if (slot < 0) {
+    unattributed_.add(reason);
+  } else {
+    node_.link(slot).reject(reason);
+  }
   const long unlogged = log_file_ ? log_.admit(reason, monotonic_seconds()) : -1;
   if (unlogged >= 0) {
     std::fprintf(log_file_, "%s: dropped an output keyed %u (%zu bytes): %s: %s%s\n", name_.c_str(), key, size,

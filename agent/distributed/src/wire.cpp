@@ -31,6 +31,29 @@ std::span<const std::uint8_t> serialize(const google::protobuf::MessageLite& mes
 
 }  // namespace
 
+// The runtime's enums and the wire's are converted by value: each pair must agree.
+static_assert(static_cast<int>(tasksync::StepStatus::kOk) == wire::STEP_OK &&
+              static_cast<int>(tasksync::StepStatus::kSingular) == wire::STEP_SINGULAR &&
+              static_cast<int>(tasksync::StepStatus::kNonFinite) == wire::STEP_NON_FINITE &&
+              wire::StepStatus_MAX == wire::STEP_NON_FINITE);
+static_assert(static_cast<int>(tasksync::LinkEvent::Kind::kDeadlineMissed) == wire::LinkEvent::DEADLINE_MISSED &&
+              static_cast<int>(tasksync::LinkEvent::Kind::kRecovered) == wire::LinkEvent::RECOVERED &&
+              static_cast<int>(tasksync::LinkEvent::Kind::kDropped) == wire::LinkEvent::DROPPED &&
+              static_cast<int>(tasksync::LinkEvent::Kind::kReadmitted) == wire::LinkEvent::READMITTED &&
+              wire::LinkEvent::Kind_MAX == wire::LinkEvent::READMITTED);
+static_assert(static_cast<int>(DropCause::kNone) == wire::LinkEvent::CAUSE_NONE &&
+              static_cast<int>(DropCause::kLiveliness) == wire::LinkEvent::LIVELINESS_LOST &&
+              static_cast<int>(DropCause::kStale) == wire::LinkEvent::STALE &&
+              static_cast<int>(DropCause::kPeer) == wire::LinkEvent::PEER_DROPPED &&
+              wire::LinkEvent::Cause_MAX == wire::LinkEvent::PEER_DROPPED);
+
+wire::StepStatus to_wire(tasksync::StepStatus s) { return static_cast<wire::StepStatus>(s); }
+tasksync::StepStatus from_wire(wire::StepStatus s) { return static_cast<tasksync::StepStatus>(s); }
+wire::LinkEvent::Kind to_wire(tasksync::LinkEvent::Kind k) { return static_cast<wire::LinkEvent::Kind>(k); }
+tasksync::LinkEvent::Kind from_wire(wire::LinkEvent::Kind k) { return static_cast<tasksync::LinkEvent::Kind>(k); }
+wire::LinkEvent::Cause to_wire(DropCause c) { return static_cast<wire::LinkEvent::Cause>(c); }
+DropCause from_wire(wire::LinkEvent::Cause c) { return static_cast<DropCause>(c); }
+
 int agent_index(const Scenario& scenario, std::uint32_t id) {
   for (std::size_t i = 0; i < scenario.agents.size(); ++i) {
     if (scenario.agents[i].id == static_cast<int>(id)) return static_cast<int>(i);
@@ -57,7 +80,7 @@ void append_step(const tasksync::StepTelemetry& s, Codec& codec) {
   m.set_agent(s.agent);
   m.set_step(s.step);
   m.set_t(s.t);
-  m.set_status(static_cast<wire::StepStatus>(s.status));
+  m.set_status(to_wire(s.status));
   put(s.x, m.mutable_x());
   put(s.xd, m.mutable_xd());
   put(s.r, m.mutable_r());
@@ -91,7 +114,8 @@ bool parse_telemetry(std::span<const std::uint8_t> bytes, Codec& codec) {
          (codec.telemetry.has_batch() || codec.telemetry.has_report());
 }
 
-bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, tasksync::StepTelemetry& out) {
+bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, const CommunicationGraph& graph,
+                 tasksync::StepTelemetry& out) {
   const int index = agent_index(scenario, m.agent());
   if (index < 0 || m.step() > static_cast<std::uint64_t>(scenario.steps())) return false;
   const int m_dim = scenario.trajectory.dim();
@@ -105,11 +129,10 @@ bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, tasksyn
   out.agent = static_cast<int>(m.agent());
   out.step = static_cast<long>(m.step());
   out.t = m.t();
-  out.status = static_cast<tasksync::StepStatus>(m.status());
+  out.status = from_wire(m.status());
   out.det_jjt = m.det_jjt();
   // One per incoming link; NaN marks a gap, so only the count is checked.
-  int incoming = 0;
-  for (const LinkSpec& link : scenario.links) incoming += link.to == index ? 1 : 0;
+  const int incoming = static_cast<int>(graph.incoming(index).size());
   if (m.effective_delay_size() != incoming || !get(m.link_weight(), incoming, out.link_weight)) return false;
   out.effective_delay.resize(incoming);
   for (int k = 0; k < incoming; ++k) out.effective_delay[k] = m.effective_delay(k);
@@ -128,36 +151,73 @@ bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control) {
          control.kind() != RunControl::KIND_UNSPECIFIED;
 }
 
-void put_health(const LinkHealthSummary& h, wire::LinkHealth& out) {
-  out.set_deadline_missed(h.deadline_missed);
-  out.set_recovered(h.recovered);
-  out.set_dropped(h.dropped);
-  out.set_readmitted(h.readmitted);
-  out.set_dropped_seconds(h.dropped_seconds);
-  out.set_events_total(h.events_total);
-  for (const tasksync::LinkEvent& e : h.events) {
-    wire::LinkEvent& event = *out.add_events();
-    event.set_kind(static_cast<wire::LinkEvent::Kind>(e.kind));
+void put_link(const LinkResult& r, wire::LinkStats& out) {
+  out.set_received(r.received);
+  out.set_late_dropped(r.late_dropped);
+  out.set_duplicates(r.duplicates);
+  out.set_reordered(r.reordered);
+  out.set_invalid(r.invalid.total());
+  put_counts(r.invalid, *out.mutable_invalid_by_reason());
+  out.set_delay_p50(r.delay_p50);
+  out.set_delay_p99(r.delay_p99);
+  out.set_delay_max(r.delay_max);
+  out.set_latency_p50(r.latency_p50);
+  out.set_latency_p99(r.latency_p99);
+  out.set_latency_max(r.latency_max);
+  out.set_effective_p50(r.effective_p50);
+  out.set_effective_max(r.effective_max);
+  out.set_effective_rate_max(r.effective_rate_max);
+  out.set_gaps(r.gaps);
+  wire::LinkHealth& h = *out.mutable_health();
+  h.set_deadline_missed(r.health.deadline_missed);
+  h.set_recovered(r.health.recovered);
+  h.set_dropped(r.health.dropped);
+  h.set_readmitted(r.health.readmitted);
+  h.set_dropped_seconds(r.health.dropped_seconds);
+  h.set_events_total(r.health.events_total);
+  for (const tasksync::LinkEvent& e : r.health.events) {
+    wire::LinkEvent& event = *h.add_events();
+    event.set_kind(to_wire(e.kind));
     event.set_t(e.t);
-    event.set_cause(static_cast<wire::LinkEvent::Cause>(e.cause));
+    event.set_cause(to_wire(e.cause));
+  }
+  if (r.dds) {
+    h.set_dds_deadline_missed(r.dds->deadline_missed);
+    h.set_dds_liveliness_lost(r.dds->liveliness_lost);
   }
 }
 
-LinkHealthSummary get_health(const wire::LinkHealth& h) {
-  LinkHealthSummary out;
-  out.deadline_missed = static_cast<long>(h.deadline_missed());
-  out.recovered = static_cast<long>(h.recovered());
-  out.dropped = static_cast<long>(h.dropped());
-  out.readmitted = static_cast<long>(h.readmitted());
-  out.dropped_seconds = h.dropped_seconds();
-  out.events_total = static_cast<long>(h.events_total());
+LinkResult get_link(const wire::LinkStats& l) {
+  LinkResult r;
+  r.received = static_cast<long>(l.received());
+  r.late_dropped = static_cast<long>(l.late_dropped());
+  r.duplicates = static_cast<long>(l.duplicates());
+  r.reordered = static_cast<long>(l.reordered());
+  r.invalid.add_named(l.invalid_by_reason());
+  r.delay_p50 = l.delay_p50();
+  r.delay_p99 = l.delay_p99();
+  r.delay_max = l.delay_max();
+  r.latency_p50 = l.latency_p50();
+  r.latency_p99 = l.latency_p99();
+  r.latency_max = l.latency_max();
+  r.effective_p50 = l.effective_p50();
+  r.effective_max = l.effective_max();
+  r.effective_rate_max = l.effective_rate_max();
+  r.gaps = static_cast<long>(l.gaps());
+  const wire::LinkHealth& h = l.health();
+  r.health.deadline_missed = static_cast<long>(h.deadline_missed());
+  r.health.recovered = static_cast<long>(h.recovered());
+  r.health.dropped = static_cast<long>(h.dropped());
+  r.health.readmitted = static_cast<long>(h.readmitted());
+  r.health.dropped_seconds = h.dropped_seconds();
+  r.health.events_total = static_cast<long>(h.events_total());
   for (const wire::LinkEvent& e : h.events()) {
     // Telemetry comes from authenticated agents; out-of-range enums still must not index arrays.
     if (!wire::LinkEvent::Kind_IsValid(e.kind()) || !wire::LinkEvent::Cause_IsValid(e.cause())) continue;
-    out.events.push_back({static_cast<tasksync::LinkEvent::Kind>(e.kind()), e.t(),
-                          static_cast<DropCause>(e.cause())});
+    r.health.events.push_back({from_wire(e.kind()), e.t(), from_wire(e.cause())});
   }
-  return out;
+  r.dds = LinkResult::Dds{static_cast<long>(h.dds_deadline_missed()), static_cast<long>(h.dds_liveliness_lost())};
+  return r;
 }
 
 }  // namespace tasksync::wire

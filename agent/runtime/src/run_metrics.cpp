@@ -40,7 +40,7 @@ nlohmann::json delay_model_json(const netem::DelayModel& d) {
 }
 
 /// LinkHealth's account of a link (docs/reliability.md).
-nlohmann::json health_json(const LinkHealthSummary& h) {
+nlohmann::json health_json(const LinkResult::Health& h) {
   nlohmann::json events = nlohmann::json::array();
   for (const LinkEvent& e : h.events) {
     nlohmann::json event = {{"t", e.t}, {"event", to_string(e.kind)}};
@@ -63,11 +63,6 @@ RunMetrics::RunMetrics(const Scenario& scenario) : scenario_(scenario) {
     pairs_.back().b = b;
   }
   links_.resize(scenario.links.size());
-  for (size_t l = 0; l < links_.size(); ++l) {
-    links_[l].from = scenario.links[l].from;
-    links_[l].to = scenario.links[l].to;
-    links_[l].configured_mean = scenario.links[l].delay().mean();
-  }
 }
 
 void RunMetrics::record_step(double t, std::span<const AgentSample> agents, const VecX& desired) {
@@ -154,31 +149,37 @@ nlohmann::json RunMetrics::summary() const {
   }
   nlohmann::json links = nlohmann::json::array();
   for (std::size_t k = 0; k < links_.size(); ++k) {
-    const LinkTrack& l = links_[k];
-    links.push_back({{"from", agents_[l.from].id},
-                     {"to", agents_[l.to].id},
-                     {"delay_configured_mean", l.configured_mean},
-                     {"delay_model", delay_model_json(scenario_.links[k].delay())},
-                     {"delay_measured_p50", number_or_null(l.result.delay_p50)},
-                     {"delay_measured_p99", number_or_null(l.result.delay_p99)},
-                     {"delay_measured_max", number_or_null(l.result.delay_max)},
-                     {"network_latency_p50", number_or_null(l.result.latency_p50)},
-                     {"network_latency_p99", number_or_null(l.result.latency_p99)},
-                     {"network_latency_max", number_or_null(l.result.latency_max)},
-                     {"effective_delay_p50", number_or_null(l.result.effective_p50)},
-                     {"effective_delay_max", number_or_null(l.result.effective_max)},
-                     {"effective_delay_rate_max", l.result.effective_rate_max},
-                     {"eq22_holds", l.result.effective_rate_max < 1.0},
-                     {"gaps", l.result.gaps},
-                     {"sent", l.result.counts.sent},
-                     {"received", l.result.counts.received},
-                     {"lost", l.result.counts.lost},
-                     {"late_dropped", l.result.counts.late_dropped},
-                     {"duplicates", l.result.counts.duplicates},
-                     {"invalid", l.result.counts.invalid.total()},
-                     {"invalid_by_reason", l.result.counts.invalid.to_json()},
-                     {"reordered", l.result.counts.reordered},
-                     {"health", health_json(l.result.health)}});
+    const LinkResult& l = links_[k];
+    const LinkSpec& spec = scenario_.links[k];
+    nlohmann::json link = {{"from", agents_[spec.from].id},
+                           {"to", agents_[spec.to].id},
+                           {"delay_configured_mean", spec.delay().mean()},
+                           {"delay_model", delay_model_json(spec.delay())},
+                           {"delay_measured_p50", number_or_null(l.delay_p50)},
+                           {"delay_measured_p99", number_or_null(l.delay_p99)},
+                           {"delay_measured_max", number_or_null(l.delay_max)},
+                           {"network_latency_p50", number_or_null(l.latency_p50)},
+                           {"network_latency_p99", number_or_null(l.latency_p99)},
+                           {"network_latency_max", number_or_null(l.latency_max)},
+                           {"effective_delay_p50", number_or_null(l.effective_p50)},
+                           {"effective_delay_max", number_or_null(l.effective_max)},
+                           {"effective_delay_rate_max", l.effective_rate_max},
+                           {"eq22_holds", l.effective_rate_max < 1.0},
+                           {"gaps", l.gaps},
+                           {"sent", l.sent},
+                           {"received", l.received},
+                           {"lost", l.lost()},
+                           {"late_dropped", l.late_dropped},
+                           {"duplicates", l.duplicates},
+                           {"invalid", l.invalid.total()},
+                           {"invalid_by_reason", l.invalid.to_json()},
+                           {"reordered", l.reordered},
+                           {"health", health_json(l.health)}};
+    if (l.dds) {
+      link["dds_deadline_missed"] = l.dds->deadline_missed;
+      link["dds_liveliness_lost"] = l.dds->liveliness_lost;
+    }
+    links.push_back(link);
   }
   return {{"agents", agents},
           {"pairs", pairs},

@@ -28,6 +28,7 @@ std::string created(const std::filesystem::path& dir, const char* name) {
 RunRecorder::RunRecorder(const Scenario& scenario, const std::filesystem::path& out_dir)
     : scenario_(scenario),
       out_dir_(out_dir),
+      graph_(scenario.graph()),
       metrics_(scenario),
       csv_(created(out_dir, "timeseries.csv"), scenario.trajectory.dim(), max_dof(scenario),
            max_parameters(scenario)),
@@ -50,18 +51,17 @@ void RunRecorder::record(std::span<const StepTelemetry> agents) {
     if (!row || !a.present) continue;
     csv_.write({a.t, a.agent, a.x, a.xd, a.q, a.det_jjt, a.r, a.jt_tau, a.theta_hat});
     // The configured delay at this receiving time (with delay steps) beside what tau used.
-    int slot = 0;
-    for (const LinkSpec& link : scenario_.links) {
-      if (link.to != static_cast<int>(i)) continue;
+    const std::vector<int>& incoming = graph_.incoming(static_cast<int>(i));
+    for (int slot = 0; slot < static_cast<int>(incoming.size()); ++slot) {
+      const LinkSpec& link = scenario_.links[incoming[slot]];
       double configured = link.delay().at(a.t);
       for (const netem::LinkFault& f : link.model.faults) {
         if (f.kind == netem::LinkFault::Kind::kDelayStep && a.t >= f.start && a.t <= f.end) configured += f.extra_delay;
       }
-      const double effective = slot < a.effective_delay.size() ? a.effective_delay[slot] : std::nan("");
+      const double effective = a.effective_delay[slot];
       std::fprintf(links_csv_, "%.6f,%d,%d,%.9g,", a.t, scenario_.agents[link.from].id, a.agent, configured);
       if (!std::isnan(effective)) std::fprintf(links_csv_, "%.9g", effective);
       std::fputc('\n', links_csv_);
-      ++slot;
     }
   }
   metrics_.record_step(agents.front().t, samples_, agents.front().xd);

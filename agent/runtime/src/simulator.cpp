@@ -41,9 +41,7 @@ SimulationResult run_simulation(const Scenario& s, const std::filesystem::path& 
       }
     }
     if (!result.ok) break;
-    for (const OutputSample& out : outputs) {
-      for (auto& node : nodes) node->receive(out);
-    }
+    for (auto& node : nodes) node->receive_all(outputs);
     // Phase 2: tau_i from r_j(t - T_ji(t)), u, telemetry, advance.
     for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i]->finish_step(k, k == steps, telemetry[i]);
     recorder.record(telemetry);
@@ -52,8 +50,10 @@ SimulationResult run_simulation(const Scenario& s, const std::filesystem::path& 
   // In memory every sample sent is received: `sent` is what the sender published.
   const long sent = recorder.steps_recorded();
   for (const auto& node : nodes) {
-    for (std::size_t slot = 0; slot < node->incoming_links().size(); ++slot) {
-      recorder.set_link_result(node->incoming_links()[slot], node->link_result(static_cast<int>(slot), sent));
+    for (const IncomingLink& link : node->links()) {
+      LinkResult result = link.result();
+      result.sent = sent;
+      recorder.set_link_result(link.link(), result);
     }
   }
   nlohmann::json run_keys = {{"mode", "sim"}, {"clock", "virtual"}, {"status", result.ok ? "ok" : "failed"}};

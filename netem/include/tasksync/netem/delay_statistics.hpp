@@ -1,9 +1,12 @@
 #pragma once
 // Streaming statistics of measured delays in fixed memory (STYLE 8): count, mean, min, max and
-// quantiles from a log-spaced histogram. Every accessor returns NaN while empty.
+// quantiles from a log-spaced histogram. Every accessor returns NaN while empty. And the largest
+// rate of change of a delay, dT^/dt, which eq. 22 asks to stay below 1.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
 
 namespace tasksync::netem {
 
@@ -33,6 +36,26 @@ class DelayStatistics {
   double mean_ = 0.0;
   double min_ = 0.0;
   double max_ = 0.0;
+};
+
+/// Largest rate of change between consecutive samples of a quantity over time, e.g. dT^/dt of
+/// the effective delay T^ between the control steps that read something.
+class MaxRate {
+ public:
+  /// The value at time t [s]; times must increase (a repeated time is skipped).
+  void add(double t, double value) {
+    if (has_last_ && t > last_t_) max_ = std::max(max_, (value - last_value_) / (t - last_t_));
+    has_last_ = true;
+    last_t_ = t;
+    last_value_ = value;
+  }
+  /// -inf before two samples.
+  double max() const { return max_; }
+
+ private:
+  bool has_last_ = false;
+  double last_t_ = 0.0, last_value_ = 0.0;
+  double max_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace tasksync::netem

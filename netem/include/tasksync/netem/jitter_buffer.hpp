@@ -101,7 +101,6 @@ class JitterBuffer {
     played_ = true;
     played_step_ = base.step;
     begin_ = static_cast<std::size_t>((after - 1) - samples_.begin());
-    track_rate(now, effective_delay);
     return true;
   }
 
@@ -109,8 +108,6 @@ class JitterBuffer {
   std::size_t samples_held() const { return samples_.size() - begin_; }
   /// The playout delay P in force [s].
   double playout_delay() const { return adaptive_playout_; }
-  /// Largest dT^/dt between consecutive successful reads (eq. 22 asks < 1).
-  double max_rate() const { return max_rate_; }
 
  private:
   struct Entry {
@@ -158,13 +155,6 @@ class JitterBuffer {
     return adaptive_playout_;
   }
 
-  void track_rate(double now, double delay) {
-    if (has_last_ && now > last_now_) max_rate_ = std::max(max_rate_, (delay - last_delay_) / (now - last_now_));
-    has_last_ = true;
-    last_now_ = now;
-    last_delay_ = delay;
-  }
-
   JitterBufferOptions options_;
   std::vector<Entry> samples_;
   std::size_t begin_ = 0;
@@ -175,9 +165,6 @@ class JitterBuffer {
   bool played_ = false;
   long played_step_ = -1;
   long gaps_ = 0;
-  bool has_last_ = false;
-  double last_now_ = 0.0, last_delay_ = 0.0;
-  double max_rate_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace tasksync::netem

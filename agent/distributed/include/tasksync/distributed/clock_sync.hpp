@@ -4,7 +4,6 @@
 // Cross-host stamps (START's t = 0, AgentOutput.wall_send_ns) are CLOCK_REALTIME: the estimate
 // says how far the hosts disagree, so that measured one-way latencies can be corrected or flagged.
 
-#include <array>
 #include <chrono>
 #include <cstdint>
 #include <limits>
@@ -61,18 +60,14 @@ inline constexpr double kClockOffsetWarnFraction = 0.1;
 /// kClockOffsetWarnFraction of the latency. False when either is unknown (NaN).
 bool clock_offset_suspect(const ClockEstimate& estimate, double latency);
 
-/// Publish-to-take latency of one link as its receiver measured it (p50, p99, max) [s]; NaN when
-/// not measured.
-using LinkLatency = std::array<double, 3>;
-
-/// summary.json's clock keys (docs/deploy.md, Clocks), `clocks` and `latency` in scenario order of
+/// summary.json's clock keys (docs/deploy.md, Clocks), `clocks` and `links` in scenario order of
 /// agents and links: per agent its offset against the coordinator and whether it spoils the
-/// latencies measured on its links (clock_offset_suspect against their median); per link those
-/// latencies corrected by the offsets of its two ends. `warnings` gets the flagged agents and,
+/// publish-to-take latencies its links' receivers measured (clock_offset_suspect against their
+/// median); per link those latencies corrected by the offsets of its two ends. `warnings` gets the flagged agents and,
 /// when `probed` (the exchange took place: not in a run that failed before START), the agents
 /// that never answered.
 SummaryAdditions clock_summary(const Scenario& scenario, const std::vector<ClockEstimate>& clocks, bool probed,
-                               const std::vector<LinkLatency>& latency, std::vector<std::string>& warnings);
+                               const std::vector<LinkResult>& links, std::vector<std::string>& warnings);
 
 /// Agent side: the reply to `probe` (a CLOCK_PROBE for this agent), taken at `t2_ns` and sent at
 /// `t3_ns` (CLOCK_REALTIME).

@@ -7,11 +7,9 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <limits>
 #include <optional>
 #include <span>
 #include <string>
-#include <vector>
 
 #include "tasksync/distributed/wire.hpp"
 #include "tasksync/runtime/reject_counts.hpp"
@@ -25,56 +23,54 @@ std::size_t output_size_cap(int task_dim);
 inline constexpr std::size_t kControlSizeCap = 1024;
 
 struct OutputVerdict {
-  int slot = -1;                       ///< incoming link (AgentNode slot); -1: no in-neighbour's key
+  int slot = -1;                       ///< incoming link (AgentNode::links()); -1: no in-neighbour's key
   std::optional<SampleReject> reject;  ///< why it was dropped; empty: accepted
   bool accepted() const { return !reject; }
 };
 
-/// Checks the outputs arriving at one agent, per incoming link: known sender that is a
-/// neighbour on this link, size cap before parsing, the task dimension, finite values within
-/// wire.max_abs_value, a positive wall stamp, a step within the run and within reach of this
-/// agent's own step, step and send time after the link's last accepted sample, and send time =
-/// step * dt.
+/// The gate in front of one agent's node: checks each arriving output against the incoming link
+/// its envelope key names (known sender that is a neighbour, size cap before parsing, the task
+/// dimension, finite values within wire.max_abs_value, a positive wall stamp, a step within the
+/// run and within reach of this agent's own step, step and send time after the link's newest
+/// sample, and send time = step * dt), then files what passes into the node. Per-link state
+/// (newest sample, drops by reason, latency) lives on the node's IncomingLink; the validator
+/// keeps only what belongs to no link.
 class OutputValidator {
  public:
-  /// @param node the receiving agent (its incoming links give the slots). The scenario and the
-  ///        node must outlive the validator.
+  /// @param node the receiving agent. The scenario and the node must outlive the validator.
   /// @param log where drops are logged, at a limited rate; nullptr: counted only
-  OutputValidator(const Scenario& scenario, const AgentNode& node, std::FILE* log = stderr);
+  OutputValidator(const Scenario& scenario, AgentNode& node, std::FILE* log = stderr);
 
-  /// Checks one message received with envelope key `key` while the receiver is at step
-  /// `receiver_step` (AgentNode::step()). On acceptance fills `out` and `wall_send_ns` and makes
-  /// the sample the link's newest; on a drop counts and maybe logs it and leaves `out` unusable.
-  OutputVerdict check(std::uint32_t key, std::span<const std::uint8_t> bytes, long receiver_step,
-                      OutputSample& out, std::int64_t& wall_send_ns);
+  /// Checks one message received with envelope key `key` and taken at `taken_ns`
+  /// (CLOCK_REALTIME). Accepted: the sample is filed on its link (AgentNode::receive) with its
+  /// publish-to-take latency, and sample() holds it as decoded. Dropped: counted on its link
+  /// (IncomingLink::reject), or as unattributed when the key names no in-neighbour, and maybe
+  /// logged.
+  OutputVerdict admit(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t taken_ns);
 
+  /// The sample accepted last, and the wall stamp it carried.
+  const OutputSample& sample() const { return sample_; }
+  std::int64_t sample_wall_send_ns() const { return message_.wall_send_ns(); }
   std::size_t size_cap() const { return size_cap_; }
-  /// Drops on incoming link `slot`.
-  const RejectCounts<SampleReject>& rejected(int slot) const { return links_[slot].rejected; }
   /// Drops keyed by no in-neighbour (unknown_sender, not_neighbour): no link to count them on.
   const RejectCounts<SampleReject>& rejected_unattributed() const { return unattributed_; }
 
  private:
-  struct Link {
-    std::uint32_t sender = 0;  ///< agent id
-    long last_step = -1;       ///< newest accepted step; -1: none yet
-    double last_send_time = -std::numeric_limits<double>::infinity();
-    RejectCounts<SampleReject> rejected;
-  };
   /// Every check after parsing; empty when the parsed message is acceptable on `link`.
-  std::optional<SampleReject> check_fields(const Link& link, std::uint32_t key, long receiver_step) const;
+  std::optional<SampleReject> check_fields(const IncomingLink& link, std::uint32_t key) const;
   OutputVerdict drop(int slot, SampleReject reason, std::uint32_t key, std::size_t size);
 
   const Scenario& scenario_;
+  AgentNode& node_;
   std::string name_;  ///< "agent I", for the log
   std::FILE* log_file_;
   std::size_t size_cap_;
   int task_dim_;
   long max_lead_;  ///< steps a neighbour may be ahead of this agent (history_capacity)
-  std::vector<Link> links_;
   RejectCounts<SampleReject> unattributed_;
   RejectLog<SampleReject> log_;
   AgentOutput message_;  ///< reused: parsing does not allocate once warm
+  OutputSample sample_;
 };
 
 /// Checks run-control messages of one run: size cap, parse, a known kind, the run id, and the
@@ -104,14 +100,5 @@ class ControlValidator {
   RejectCounts<ControlReject> rejected_;
   RejectLog<ControlReject> log_;
 };
-
-/// Writes `counts` as {reason: count} into a report's map field (read back with add_named).
-template <typename Reason>
-void put_counts(const RejectCounts<Reason>& counts, google::protobuf::Map<std::string, std::uint64_t>& out) {
-  for (std::size_t i = 0; i < RejectCounts<Reason>::kReasons; ++i) {
-    const auto reason = static_cast<Reason>(i);
-    out[to_string(reason)] = static_cast<std::uint64_t>(counts[reason]);
-  }
-}
 
 }  // namespace tasksync::wire

@@ -42,15 +42,34 @@ std::span<const std::uint8_t> encode_report(const AgentReport& report, Codec& co
 /// Parses Telemetry into codec.telemetry (a batch or a report). @return false if it does not parse.
 bool parse_telemetry(std::span<const std::uint8_t> bytes, Codec& codec);
 /// Copies one step of a parsed batch, checked against the scenario's agent (sizes, finite numbers,
-/// step range). @return false when it does not fit.
-bool decode_step(const wire::StepTelemetry& message, const Scenario& scenario, tasksync::StepTelemetry& out);
+/// step range; `graph` is the scenario's). @return false when it does not fit.
+bool decode_step(const wire::StepTelemetry& message, const Scenario& scenario, const CommunicationGraph& graph,
+                 tasksync::StepTelemetry& out);
 
 std::vector<std::uint8_t> encode_control(const RunControl& control);
 bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control);
 
-/// A link's failure-handling account, to and from its wire form (the DDS counts stay on the wire).
-void put_health(const LinkHealthSummary& health, wire::LinkHealth& out);
-LinkHealthSummary get_health(const wire::LinkHealth& health);
+/// Writes `counts` as {reason: count} into a report's map field (read back with add_named).
+template <typename Reason>
+void put_counts(const RejectCounts<Reason>& counts, google::protobuf::Map<std::string, std::uint64_t>& out) {
+  for (std::size_t i = 0; i < RejectCounts<Reason>::kReasons; ++i) {
+    const auto reason = static_cast<Reason>(i);
+    out[to_string(reason)] = static_cast<std::uint64_t>(counts[reason]);
+  }
+}
+
+/// A link's statistics, to and from the wire form an agent's report carries (`sent` is the
+/// sender's to report, so it stays out).
+void put_link(const LinkResult& result, wire::LinkStats& out);
+LinkResult get_link(const wire::LinkStats& stats);
+
+/// The runtime's enums to and from the wire's (the values agree: static_asserts in wire.cpp).
+wire::StepStatus to_wire(tasksync::StepStatus status);
+tasksync::StepStatus from_wire(wire::StepStatus status);
+wire::LinkEvent::Kind to_wire(tasksync::LinkEvent::Kind kind);
+tasksync::LinkEvent::Kind from_wire(wire::LinkEvent::Kind kind);
+wire::LinkEvent::Cause to_wire(DropCause cause);
+DropCause from_wire(wire::LinkEvent::Cause cause);
 
 /// The scenario index of agent `id`, or -1.
 int agent_index(const Scenario& scenario, std::uint32_t id);

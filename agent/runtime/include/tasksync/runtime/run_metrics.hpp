@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "tasksync/runtime/reject_counts.hpp"
+#include "tasksync/runtime/link_result.hpp"
 #include "tasksync/runtime/scenario.hpp"
 
 namespace tasksync {
@@ -23,34 +23,6 @@ struct AgentSample {
   bool present = true;
 };
 
-/// Sample counts of one directed link.
-struct LinkCounts {
-  long sent = 0, received = 0, lost = 0, late_dropped = 0, duplicates = 0;
-  long reordered = 0;  ///< released after a sample sent later than it
-  /// Dropped by input validation before use, by reason (summary.json: `invalid` is the total).
-  RejectCounts<SampleReject> invalid;
-};
-
-/// A link's failure handling (LinkHealth) over the run: counts, time dropped, the first events.
-struct LinkHealthSummary {
-  long deadline_missed = 0, recovered = 0, dropped = 0, readmitted = 0;
-  double dropped_seconds = 0.0;
-  std::vector<LinkEvent> events;  ///< the first LinkHealth::kMaxEvents
-  long events_total = 0;
-};
-
-/// What the receiver measured on one directed link over the run.
-struct LinkResult {
-  LinkCounts counts;
-  double delay_p50 = -1, delay_p99 = -1, delay_max = -1;  ///< [s]; negative: no sample
-  /// Transport latency publish -> take [s]; negative: not measured (in-process runs).
-  double latency_p50 = -1, latency_p99 = -1, latency_max = -1;
-  /// T^, the age of what the sync law used [s], its largest rate dT^/dt, and steps with nothing.
-  double effective_p50 = -1, effective_max = -1, effective_rate_max = 0;
-  long gaps = 0;
-  LinkHealthSummary health;
-};
-
 class RunMetrics {
  public:
   /// Threshold on every pair's |X_b - X_a| for sync_settle_time [m].
@@ -61,7 +33,9 @@ class RunMetrics {
   /// Every agent's sample at control time t (in scenario order) with the desired X_d(t).
   void record_step(double t, std::span<const AgentSample> agents, const VecX& desired);
   /// The receiver's account of link `link` (index into Scenario::links).
-  void set_link_result(int link, const LinkResult& result) { links_[link].result = result; }
+  void set_link_result(int link, const LinkResult& result) { links_[link] = result; }
+  /// Per link (scenario order): what its receiver reported; defaults while none did.
+  const std::vector<LinkResult>& link_results() const { return links_; }
 
   /// Largest |X_b - X_a| over the neighbour pairs at the last recorded step [m].
   double worst_sync_error() const { return worst_sync_error_; }
@@ -93,16 +67,10 @@ class RunMetrics {
     double sq_sum = 0, sq_sum_after_5 = 0, max_after_10 = -1, last = 0;
     long count = 0, count_after_5 = 0;
   };
-  struct LinkTrack {
-    int from = 0, to = 0;
-    double configured_mean = 0;
-    LinkResult result;
-  };
-
   const Scenario& scenario_;
   std::vector<AgentTrack> agents_;
   std::vector<PairTrack> pairs_;
-  std::vector<LinkTrack> links_;
+  std::vector<LinkResult> links_;
   double worst_sync_error_ = 0;
   double last_t_ = 0;
   bool settled_ = false;

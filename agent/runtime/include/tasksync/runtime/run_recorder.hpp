@@ -6,6 +6,7 @@
 #include <span>
 
 #include "tasksync/runtime/agent_node.hpp"
+#include "tasksync/runtime/run_metrics.hpp"
 #include "tasksync/runtime/timeseries_writer.hpp"
 
 namespace tasksync {
@@ -39,6 +40,7 @@ class RunRecorder {
  private:
   const Scenario& scenario_;
   std::filesystem::path out_dir_;
+  CommunicationGraph graph_;
   RunMetrics metrics_;
   TimeseriesWriter csv_;
   std::FILE* links_csv_;  ///< links.csv: t, from, to, delay_configured, delay_effective
