@@ -33,9 +33,11 @@ tasksync_test(runtime_tests
   runtime/agent_node_test.cpp
   runtime/simulator_test.cpp
   runtime/paper_claims_test.cpp
-  runtime/omni_experiment_test.cpp
-  runtime/cli_test.cpp)
+  runtime/omni_experiment_test.cpp)
 add_dependencies(runtime_tests tasksync)
+# agent/cli: the tasksync binary as a user runs it.
+tasksync_test(cli_tests cli/cli_test.cpp)
+add_dependencies(cli_tests tasksync)
 tasksync_test(distributed_tests
   distributed/wire_test.cpp
   distributed/input_validator_test.cpp

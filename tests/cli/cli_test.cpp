@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "run_helpers.hpp"
+#include "runtime/run_helpers.hpp"
 
 namespace tasksync {
 namespace {
