@@ -21,6 +21,7 @@ tasksync_test(netem_tests
   netem/sample_history_test.cpp
   netem/delay_statistics_test.cpp
   netem/link_model_test.cpp
+  netem/shim_test.cpp
   netem/jitter_buffer_test.cpp)
 tasksync_test(control_tests
   control/regressor_test.cpp

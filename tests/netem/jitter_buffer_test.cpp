@@ -1,4 +1,5 @@
-// Shim and jitter buffer properties over seeded random arrival orders, duplicates and losses.
+// Jitter buffer properties over seeded random arrival orders, duplicates and losses, fed through
+// the shim as AgentNode feeds it (the shim alone: shim_test.cpp).
 
 #include "tasksync/netem/jitter_buffer.hpp"
 
@@ -13,27 +14,6 @@ namespace tasksync::netem {
 namespace {
 
 constexpr double kDt = 0.001;
-
-TEST(Shim, ReleasesInDueOrderWhenDue) {
-  Shim<double> shim(8);
-  EXPECT_TRUE(shim.hold(1, 0.001, 0.30, 1.0));
-  EXPECT_TRUE(shim.hold(2, 0.002, 0.10, 2.0));
-  EXPECT_TRUE(shim.hold(3, 0.003, 0.20, 3.0));
-  std::vector<long> released;
-  auto collect = [&](const TimedSample<double>& s) { released.push_back(s.step); };
-  EXPECT_EQ(shim.release(0.05, collect), 0);
-  EXPECT_EQ(shim.release(0.25, collect), 2);
-  EXPECT_EQ(released, (std::vector<long>{2, 3}));
-  EXPECT_EQ(shim.release(1.0, collect), 1);
-  EXPECT_EQ(shim.held(), 0u);
-}
-
-TEST(Shim, RefusesBeyondCapacity) {
-  Shim<double> shim(2);
-  EXPECT_TRUE(shim.hold(1, 0, 1, 0));
-  EXPECT_TRUE(shim.hold(2, 0, 1, 0));
-  EXPECT_FALSE(shim.hold(3, 0, 1, 0));
-}
 
 /// Feeds 5000 samples with random delays (reordering), duplicates and losses through the shim into
 /// a buffer, reading it every step; checks the properties the controller relies on. Returns the
