@@ -26,6 +26,8 @@ tasksync_test(netem_tests
 tasksync_test(control_tests
   control/regressor_test.cpp
   control/task_space_controller_test.cpp
+  control/subtask_test.cpp
+  control/trajectory_test.cpp
   control/sync_law_test.cpp
   control/graph_test.cpp)
 tasksync_test(runtime_tests
