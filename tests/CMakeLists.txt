@@ -31,6 +31,7 @@ tasksync_test(control_tests
   control/sync_law_test.cpp
   control/graph_test.cpp)
 tasksync_test(runtime_tests
+  runtime/config_node_test.cpp
   runtime/scenario_test.cpp
   runtime/link_health_test.cpp
   runtime/agent_node_test.cpp
