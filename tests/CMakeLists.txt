@@ -33,6 +33,7 @@ tasksync_test(control_tests
 tasksync_test(runtime_tests
   runtime/config_node_test.cpp
   runtime/scenario_test.cpp
+  runtime/run_metrics_test.cpp
   runtime/link_health_test.cpp
   runtime/agent_node_test.cpp
   runtime/simulator_test.cpp

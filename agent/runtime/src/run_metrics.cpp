@@ -94,8 +94,12 @@ void RunMetrics::record_step(double t, std::span<const AgentSample> agents, cons
     if (after_10) track.tracking_max_after_10 = std::max(track.tracking_max_after_10, error);
   }
   worst_sync_error_ = 0;
+  // A step where no pair is observed (agents down) says nothing about synchronization: it must
+  // neither start nor end a settled stretch. Without pairs at all (one agent) every step settles.
+  bool observed = pairs_.empty();
   for (PairTrack& pair : pairs_) {
     if (!agents[pair.a].present || !agents[pair.b].present) continue;
+    observed = true;
     const double error = (agents[pair.b].x - agents[pair.a].x).norm();
     worst_sync_error_ = std::max(worst_sync_error_, error);
     pair.last = error;
@@ -107,9 +111,9 @@ void RunMetrics::record_step(double t, std::span<const AgentSample> agents, cons
     }
     if (after_10) pair.max_after_10 = std::max(pair.max_after_10, error);
   }
-  if (worst_sync_error_ >= kSettleThreshold) {
+  if (observed && worst_sync_error_ >= kSettleThreshold) {
     settled_ = false;
-  } else if (!settled_) {
+  } else if (observed && !settled_) {
     settled_ = true;
     settle_candidate_ = t;
   }
