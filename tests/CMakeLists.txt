@@ -21,21 +21,28 @@ tasksync_test(netem_tests
   netem/sample_history_test.cpp
   netem/delay_statistics_test.cpp
   netem/link_model_test.cpp
+  netem/shim_test.cpp
   netem/jitter_buffer_test.cpp)
 tasksync_test(control_tests
   control/regressor_test.cpp
   control/task_space_controller_test.cpp
+  control/subtask_test.cpp
+  control/trajectory_test.cpp
   control/sync_law_test.cpp
   control/graph_test.cpp)
 tasksync_test(runtime_tests
+  runtime/config_node_test.cpp
   runtime/scenario_test.cpp
+  runtime/run_metrics_test.cpp
   runtime/link_health_test.cpp
   runtime/agent_node_test.cpp
   runtime/simulator_test.cpp
   runtime/paper_claims_test.cpp
-  runtime/omni_experiment_test.cpp
-  runtime/cli_test.cpp)
+  runtime/omni_experiment_test.cpp)
 add_dependencies(runtime_tests tasksync)
+# agent/cli: the tasksync binary as a user runs it.
+tasksync_test(cli_tests cli/cli_test.cpp)
+add_dependencies(cli_tests tasksync)
 tasksync_test(distributed_tests
   distributed/wire_test.cpp
   distributed/input_validator_test.cpp
