@@ -10,6 +10,7 @@
 
 #include "arms.hpp"
 #include "eigen_compare.hpp"
+#include "tasksync/plant/arm_plant.hpp"
 #include "tasksync/plant/kdl_reference.hpp"
 
 namespace tasksync {

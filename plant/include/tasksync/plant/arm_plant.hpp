@@ -6,14 +6,9 @@
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 
 #include "tasksync/plant/arm_model.hpp"
+#include "tasksync/plant/arm_state.hpp"
 
 namespace tasksync {
-
-/// Mutable joint state of one arm.
-struct ArmState {
-  VecQ q;     ///< joint angles [rad], size n
-  VecQ qdot;  ///< joint rates [rad/s], size n
-};
 
 /// Joint friction tau_f = b qdot + f_c tanh(qdot / coulomb_velocity): viscous plus a Coulomb term
 /// smoothed over coulomb_velocity so that the ODE stays Lipschitz for RK4. Empty vectors: none.

@@ -5,7 +5,8 @@
 #include "tasksync/control/regressor.hpp"
 #include "tasksync/control/subtask.hpp"
 #include "tasksync/control/trajectory.hpp"
-#include "tasksync/plant/arm_plant.hpp"
+#include "tasksync/plant/arm_model.hpp"
+#include "tasksync/plant/arm_state.hpp"
 
 namespace tasksync {
 
