@@ -1,5 +1,6 @@
 #include "tasksync/plant/arm_plant.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
@@ -26,6 +27,7 @@ ArmPlant::ArmPlant(const ArmModel& model, int substeps, JointFriction friction)
 
 void ArmPlant::advance(ArmState& state, const VecQ& u, double dt) {
   const int n = model_.dof();
+  assert(state.q.size() == n && state.qdot.size() == n && u.size() == n);
   x_ << state.q, state.qdot;
   const bool friction = !friction_.empty();
   const auto rhs = [this, n, friction, &u](const OdeState& x, OdeState& dxdt, double /*t*/) {

@@ -1,9 +1,15 @@
 #include "tasksync/plant/kdl_reference.hpp"
 
+#include <cassert>
 #include <kdl/jntspaceinertiamatrix.hpp>
-#include <stdexcept>
 
 namespace tasksync {
+
+namespace {
+/// KDL's solvers fail only on arrays of the wrong size or a chain changed after they were made;
+/// the work arrays are sized from the chain this object owns, so a failure is a programming error.
+void expect_success([[maybe_unused]] int kdl_status) { assert(kdl_status >= 0); }
+}  // namespace
 
 KDL::Chain make_kdl_chain(const PlanarArmModel& model) {
   KDL::Chain chain;
@@ -49,8 +55,8 @@ KdlReference::KdlReference(KDL::Chain chain, const KDL::Vector& gravity)
       x_(chain_.getNrOfJoints()),
       a_(chain_.getNrOfJoints()),
       out_(chain_.getNrOfJoints()),
-      mass_(chain_.getNrOfJoints()),
-      no_external_forces_(chain_.getNrOfSegments(), KDL::Wrench::Zero()) {}
+      no_external_forces_(chain_.getNrOfSegments(), KDL::Wrench::Zero()),
+      mass_(chain_.getNrOfJoints()) {}
 
 KdlReference::KdlReference(const PlanarArmModel& model)
     : KdlReference(make_kdl_chain(model), KDL::Vector(0.0, -model.gravity(), 0.0)) {}
@@ -59,7 +65,7 @@ KdlReference::KdlReference(const OmniParameters& omni)
     : KdlReference(make_kdl_chain(omni), KDL::Vector(0.0, -omni.gravity, 0.0)) {}
 
 void KdlReference::to_kdl(const VecQ& v, KDL::JntArray& out) const {
-  if (v.size() != dof()) throw std::invalid_argument("KdlReference: joint vector size mismatch");
+  assert(v.size() == dof());
   for (int i = 0; i < dof(); ++i) out(i) = v[i];
 }
 
@@ -72,33 +78,33 @@ VecQ KdlReference::from_kdl(const KDL::JntArray& v) const {
 Eigen::Vector3d KdlReference::tip_position(const VecQ& q) {
   KDL::Frame tip;
   to_kdl(q, q_);
-  if (fk_->JntToCart(q_, tip) < 0) throw std::runtime_error("KDL JntToCart failed");
+  expect_success(fk_->JntToCart(q_, tip));
   return {tip.p.x(), tip.p.y(), tip.p.z()};
 }
 
 Eigen::Matrix<double, 3, Eigen::Dynamic> KdlReference::tip_jacobian(const VecQ& q) {
   KDL::Jacobian jac(dof());
   to_kdl(q, q_);
-  if (jac_->JntToJac(q_, jac) < 0) throw std::runtime_error("KDL JntToJac failed");
+  expect_success(jac_->JntToJac(q_, jac));
   return jac.data.topRows<3>();
 }
 
 MatQQ KdlReference::mass_matrix(const VecQ& q) {
   to_kdl(q, q_);
-  if (dynamics_->JntToMass(q_, mass_) < 0) throw std::runtime_error("KDL JntToMass failed");
+  expect_success(dynamics_->JntToMass(q_, mass_));
   return mass_.data;
 }
 
 VecQ KdlReference::coriolis(const VecQ& q, const VecQ& x) {
   to_kdl(q, q_);
   to_kdl(x, x_);
-  if (dynamics_->JntToCoriolis(q_, x_, out_) < 0) throw std::runtime_error("KDL JntToCoriolis failed");
+  expect_success(dynamics_->JntToCoriolis(q_, x_, out_));
   return from_kdl(out_);
 }
 
 VecQ KdlReference::gravity(const VecQ& q) {
   to_kdl(q, q_);
-  if (dynamics_->JntToGravity(q_, out_) < 0) throw std::runtime_error("KDL JntToGravity failed");
+  expect_success(dynamics_->JntToGravity(q_, out_));
   return from_kdl(out_);
 }
 
@@ -106,7 +112,7 @@ VecQ KdlReference::inverse_dynamics(const VecQ& q, const VecQ& qdot, const VecQ&
   to_kdl(q, q_);
   to_kdl(qdot, x_);
   to_kdl(qddot, a_);
-  if (rne_->CartToJnt(q_, x_, a_, no_external_forces_, out_) < 0) throw std::runtime_error("KDL RNE failed");
+  expect_success(rne_->CartToJnt(q_, x_, a_, no_external_forces_, out_));
   return from_kdl(out_);
 }
 

@@ -1,5 +1,6 @@
 #include "tasksync/plant/omni.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -39,13 +40,6 @@ struct Geometry {
   }
 };
 
-void check_size(const VecQ& v, const char* name) {
-  if (v.size() != 3) {
-    throw std::invalid_argument(std::string("omni: ") + name + ": expected 3 entries, got " +
-                                std::to_string(v.size()));
-  }
-}
-
 }  // namespace
 
 OmniModel::OmniModel(OmniParameters parameters) : parameters_(parameters) {
@@ -75,7 +69,7 @@ JointLimits OmniModel::joint_limits() const {
 }
 
 VecX OmniModel::forward_kinematics(const VecQ& q) const {
-  check_size(q, "q");
+  assert(q.size() == 3);
   const Geometry g(parameters_, q);
   VecX x(3);
   x << g.rho * g.s1, parameters_.l1 * g.s2 - parameters_.l2 * g.csig, g.rho * g.c1;
@@ -83,7 +77,7 @@ VecX OmniModel::forward_kinematics(const VecQ& q) const {
 }
 
 MatXQ OmniModel::jacobian(const VecQ& q) const {
-  check_size(q, "q");
+  assert(q.size() == 3);
   const Geometry g(parameters_, q);
   MatXQ j(3, 3);
   j << g.rho * g.c1, g.rho2 * g.s1, g.rho3 * g.s1,  //
@@ -93,8 +87,7 @@ MatXQ OmniModel::jacobian(const VecQ& q) const {
 }
 
 MatXQ OmniModel::jacobian_derivative(const VecQ& q, const VecQ& qdot) const {
-  check_size(q, "q");
-  check_size(qdot, "qdot");
+  assert(q.size() == 3 && qdot.size() == 3);
   const OmniParameters& p = parameters_;
   const Geometry g(p, q);
   const double sigma_dot = qdot[1] + qdot[2];
@@ -115,8 +108,7 @@ MatXQ OmniModel::jacobian_derivative(const VecQ& q, const VecQ& qdot) const {
 
 double OmniModel::manipulability(const VecQ& q, const VecQ& qdot, VecQ& gradient,
                                  VecQ& gradient_rate) const {
-  check_size(q, "q");
-  check_size(qdot, "qdot");
+  assert(q.size() == 3 && qdot.size() == 3);
   const OmniParameters& p = parameters_;
   const Geometry g(p, q);
   // det J = -l1 l2 rho cos q3: the yaw column (length rho) is orthogonal to the arm's plane, where
@@ -140,13 +132,12 @@ double OmniModel::manipulability(const VecQ& q, const VecQ& qdot, VecQ& gradient
 }
 
 MatQQ OmniModel::mass_matrix(const VecQ& q) const {
-  check_size(q, "q");
+  assert(q.size() == 3);
   return kdl_->mass_matrix(q);
 }
 
 VecQ OmniModel::bias_torque(const VecQ& q, const VecQ& qdot) const {
-  check_size(q, "q");
-  check_size(qdot, "qdot");
+  assert(q.size() == 3 && qdot.size() == 3);
   return kdl_->inverse_dynamics(q, qdot, VecQ::Zero(3));
 }
 

@@ -1,6 +1,7 @@
 #include "tasksync/plant/planar_arm.hpp"
 
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -47,13 +48,6 @@ Vec2Array tip_vectors(const std::vector<PlanarLink>& links, const Vec2Array& e, 
     k[b] = sum;
   }
   return k;
-}
-
-void check_size(const VecQ& v, int n, const char* name) {
-  if (v.size() != n) {
-    throw std::invalid_argument(std::string(name) + ": expected " + std::to_string(n) +
-                                " entries, got " + std::to_string(v.size()));
-  }
 }
 
 /// Solves M x = b in place for symmetric positive definite M by Cholesky, M = L L^T, with L
@@ -129,12 +123,12 @@ PlanarArmModel::PlanarArmModel(std::vector<PlanarLink> links, double gravity)
 }
 
 VecX PlanarArmModel::forward_kinematics(const VecQ& q) const {
-  check_size(q, dof(), "q");
+  assert(q.size() == dof());
   return tip_vectors(links_, link_directions(q), nullptr)[0];
 }
 
 MatXQ PlanarArmModel::jacobian(const VecQ& q) const {
-  check_size(q, dof(), "q");
+  assert(q.size() == dof());
   const Vec2Array k = tip_vectors(links_, link_directions(q), nullptr);
   MatXQ j(2, dof());
   for (int c = 0; c < dof(); ++c) j.col(c) = perp(k[c]);  // column c: perp(tip - joint_c)
@@ -142,8 +136,7 @@ MatXQ PlanarArmModel::jacobian(const VecQ& q) const {
 }
 
 MatXQ PlanarArmModel::jacobian_derivative(const VecQ& q, const VecQ& qdot) const {
-  check_size(q, dof(), "q");
-  check_size(qdot, dof(), "qdot");
+  assert(q.size() == dof() && qdot.size() == dof());
   const VecQ phi_dot = link_rates(qdot);
   const Vec2Array kd = tip_vectors(links_, link_directions(q), &phi_dot);
   MatXQ jd(2, dof());
@@ -155,8 +148,7 @@ MatXQ PlanarArmModel::jacobian_derivative(const VecQ& q, const VecQ& qdot) const
 // dK_b/dq_c = perp(K_max(b,c)) and dK_b/dt = perp(Kd_b).
 double PlanarArmModel::manipulability(const VecQ& q, const VecQ& qdot, VecQ& gradient,
                                       VecQ& gradient_rate) const {
-  check_size(q, dof(), "q");
-  check_size(qdot, dof(), "qdot");
+  assert(q.size() == dof() && qdot.size() == dof());
   const int n = dof();
   const Vec2Array e = link_directions(q);
   const VecQ phi_dot = link_rates(qdot);
@@ -227,23 +219,21 @@ void PlanarArmModel::dynamics(const VecQ& q, const VecQ* qdot, MatQQ* mass, VecQ
 }
 
 MatQQ PlanarArmModel::mass_matrix(const VecQ& q) const {
-  check_size(q, dof(), "q");
+  assert(q.size() == dof());
   MatQQ m;
   dynamics(q, nullptr, &m, nullptr);
   return m;
 }
 
 VecQ PlanarArmModel::bias_torque(const VecQ& q, const VecQ& qdot) const {
-  check_size(q, dof(), "q");
-  check_size(qdot, dof(), "qdot");
+  assert(q.size() == dof() && qdot.size() == dof());
   VecQ tau;
   dynamics(q, &qdot, nullptr, &tau);
   return tau;
 }
 
 VecQ PlanarArmModel::forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) const {
-  check_size(q, dof(), "q");
-  check_size(qdot, dof(), "qdot");
+  assert(q.size() == dof() && qdot.size() == dof() && u.size() == dof());
   MatQQ m;
   VecQ bias;
   dynamics(q, &qdot, &m, &bias);

@@ -1,8 +1,11 @@
 #include "tasksync/plant/arm_device.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace tasksync {
 
@@ -14,8 +17,11 @@ SimulatedArm::SimulatedArm(const ArmModel& model, const ArmState& initial, int s
       state_(initial),
       applied_(VecQ::Zero(model.dof())) {
   const int n = model.dof();
-  if (initial.q.size() != n || initial.qdot.size() != n) {
-    throw std::invalid_argument("simulated arm: initial state must have one entry per joint");
+  for (auto [v, name] : {std::pair{&initial.q, "q"}, {&initial.qdot, "qdot"}}) {
+    if (v->size() != n) {
+      throw std::invalid_argument(std::string("simulated arm: initial ") + name + ": expected " +
+                                  std::to_string(n) + " entries, got " + std::to_string(v->size()));
+    }
   }
   if (effects_.torque_limit.size() != 0 &&
       (effects_.torque_limit.size() != n || !(effects_.torque_limit.array() > 0.0).all())) {
@@ -35,6 +41,7 @@ SimulatedArm::SimulatedArm(const ArmModel& model, const ArmState& initial, int s
 }
 
 void SimulatedArm::command(const VecQ& u) {
+  assert(u.size() == applied_.size());
   applied_ = u;
   if (effects_.torque_limit.size() != 0) {
     applied_ = applied_.cwiseMax(-effects_.torque_limit).cwiseMin(effects_.torque_limit);

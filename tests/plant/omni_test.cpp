@@ -154,7 +154,6 @@ TEST(OmniModel, RejectsBadParameters) {
   p = {};
   p.q2_max = p.q2_min;
   EXPECT_THROW(OmniModel{p}, std::invalid_argument);
-  EXPECT_THROW(OmniModel().forward_kinematics(VecQ::Zero(2)), std::invalid_argument);
 }
 
 }  // namespace

@@ -122,8 +122,6 @@ TEST(PlanarArmModel, RejectsBadLinks) {
   EXPECT_THROW(PlanarArmModel({{1.0, -1.0, 0.1}}), std::invalid_argument);
   EXPECT_THROW(PlanarArmModel({{1.0, 1.0, 0.0}}), std::invalid_argument);
   EXPECT_THROW(PlanarArmModel(std::vector<PlanarLink>(kMaxDof + 1, {1.0, 1.0, 0.1})), std::invalid_argument);
-  const PlanarArmModel arm = test::table1_agent2();
-  EXPECT_THROW(arm.forward_kinematics(VecQ::Zero(3)), std::invalid_argument);
 }
 
 }  // namespace

@@ -137,5 +137,15 @@ TEST(SimulatedArm, RejectsBadEffects) {
   EXPECT_THROW(SimulatedArm(one_link(), state1(0, 0), 1, effects), std::invalid_argument);
 }
 
+// Sizes are checked once, here: the model's per-call functions only assert them.
+TEST(SimulatedArm, RejectsAnInitialStateOfTheWrongSize) {
+  try {
+    SimulatedArm(one_link(), ArmState{VecQ::Zero(1), VecQ::Zero(2)}, 1);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "simulated arm: initial qdot: expected 1 entries, got 2");
+  }
+}
+
 }  // namespace
 }  // namespace tasksync

@@ -1,6 +1,7 @@
 #include "tasksync/control/task_space_controller.hpp"
 
 #include <Eigen/LU>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -72,6 +73,8 @@ ControllerState TaskSpaceController::make_state(const VecP& theta_hat0) const {
 StepStatus TaskSpaceController::compute_output(const ArmState& arm, const TrajectorySample& desired,
                                                ControllerState& state) const {
   const int n = model_.dof();
+  assert(arm.q.size() == n && arm.qdot.size() == n && desired.x.size() == model_.task_dim());
+  assert(state.theta_hat.size() == regressor_.parameter_count());  // made by make_state
   const auto lambda = gains_.lambda.asDiagonal();
   const VecQ& q = arm.q;
   const VecQ& qdot = arm.qdot;
@@ -114,6 +117,7 @@ StepStatus TaskSpaceController::compute_output(const ArmState& arm, const Trajec
 }
 
 void TaskSpaceController::compute_torque(const VecX& tau, ControllerState& state) const {
+  assert(tau.size() == model_.task_dim());
   state.tau = tau;
   state.jt_tau = state.j.transpose() * tau;
   // eq. (8)

@@ -16,6 +16,10 @@ struct JointLimits {
 
 /// A rigid serial manipulator with revolute joints, M(q) q'' + C(q, q') q' + g(q) = u (paper eq. 1),
 /// with end-effector position X = h(q) in an m-dimensional task space (eq. 4).
+///
+/// The sizes below are preconditions, asserted only in builds with assertions: the calls run in
+/// the control step, and the states they get were sized once, where they were made (the
+/// scenario, SimulatedArm, TaskSpaceController::make_state).
 class ArmModel {
  public:
   virtual ~ArmModel() = default;

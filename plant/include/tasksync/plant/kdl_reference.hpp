@@ -22,7 +22,8 @@ KDL::Chain make_kdl_chain(const PlanarArmModel& model);
 KDL::Chain make_kdl_chain(const OmniParameters& omni);
 
 /// Kinematics and dynamics of a chain evaluated by KDL's recursive solvers. Work arrays are
-/// sized once, so the dynamics calls do not allocate; one object serves one thread.
+/// sized once, so the dynamics calls do not allocate; one object serves one thread. Joint vectors
+/// have size dof() (asserted, as in ArmModel).
 class KdlReference {
  public:
   /// @param gravity gravity vector [m/s^2] in the chain's base frame.
