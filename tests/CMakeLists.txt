@@ -1,10 +1,15 @@
 include(GoogleTest)
 
-# One GoogleTest executable per source folder, mirroring the source tree.
+# One GoogleTest executable per source folder, mirroring the source tree. RUNTIME names the
+# runtime library to link (default tasksync::runtime).
 function(tasksync_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "RUNTIME" "")
+  if(NOT arg_RUNTIME)
+    set(arg_RUNTIME tasksync::runtime)
+  endif()
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE tasksync::runtime GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${arg_RUNTIME} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     TASKSYNC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios"
     TASKSYNC_BIN="$<TARGET_FILE:tasksync>")
@@ -44,9 +49,42 @@ tasksync_test(distributed_tests
   distributed/integration_test.cpp)
 target_link_libraries(distributed_tests PRIVATE tasksync::distributed)
 add_dependencies(distributed_tests tasksync)
-# Its own binary: it replaces the global allocator to count allocations.
-tasksync_test(allocation_tests runtime/allocation_test.cpp)
-target_link_libraries(allocation_tests PRIVATE tasksync::wire)
+# A second build of a library, `<target>_checked`: the same sources with Eigen's run-time
+# allocation check (EIGEN_RUNTIME_NO_MALLOC) and with assertions on, since Release's NDEBUG would
+# turn the eigen_assert that reports a forbidden allocation into nothing. Its tasksync
+# dependencies are the checked builds made before it. Only the allocation test links these: in one
+# binary with the normal libraries, Eigen's inline code would exist in two versions.
+function(tasksync_checked_copy original)
+  get_target_property(dir ${original} SOURCE_DIR)
+  get_target_property(sources ${original} SOURCES)
+  get_target_property(includes ${original} INCLUDE_DIRECTORIES)
+  get_target_property(libraries ${original} LINK_LIBRARIES)
+  list(TRANSFORM sources PREPEND ${dir}/)
+  set(checked_libraries "")
+  if(NOT libraries)
+    set(libraries "")
+  endif()
+  foreach(library ${libraries})
+    if(TARGET ${library})
+      get_target_property(aliased ${library} ALIASED_TARGET)
+      if(aliased AND TARGET ${aliased}_checked)
+        set(library ${aliased}_checked)
+      endif()
+    endif()
+    list(APPEND checked_libraries ${library})
+  endforeach()
+  add_library(${original}_checked STATIC ${sources})
+  target_include_directories(${original}_checked PUBLIC ${includes})
+  target_link_libraries(${original}_checked PUBLIC ${checked_libraries})
+  target_compile_definitions(${original}_checked PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_options(${original}_checked PUBLIC -UNDEBUG)
+endfunction()
+foreach(library tasksync_plant tasksync_netem tasksync_control tasksync_runtime tasksync_wire)
+  tasksync_checked_copy(${library})
+endforeach()
+# Its own binary: it replaces the C allocator to count allocations, and runs the step on the
+# checked libraries.
+tasksync_test(allocation_tests runtime/allocation_test.cpp RUNTIME tasksync_wire_checked)
 
 # The libFuzzer target under ASan + UBSan, in a clang build of its own next to this one, for at
 # least 10^5 inputs (tests/fuzz/run_fuzzer.sh, docs/reliability.md). Serial: it compiles with

@@ -1,28 +1,103 @@
-// No heap allocation in the control step (STYLE 9): the global allocator of this test binary
-// counts every allocation made while the step runs.
+// No heap allocation in the control step (STYLE 9). This test binary defines the C allocator's
+// entry points, so every allocation made while the step runs is counted: C++'s operator new,
+// Eigen's (aligned) allocations, and those of shared libraries such as KDL, Protobuf and
+// libstdc++, whose calls resolve to the executable's definitions first. The step also runs with
+// Eigen's run-time check on: the libraries linked here are builds with EIGEN_RUNTIME_NO_MALLOC and
+// assertions (tests/CMakeLists.txt), so an Eigen allocation aborts naming itself.
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
-#include <new>
+#include <kdl/jacobian.hpp>
+#include <vector>
 
+#include "arms.hpp"
 #include "run_helpers.hpp"
 #include "tasksync/distributed/input_validator.hpp"
+#include "tasksync/plant/kdl_reference.hpp"
 #include "tasksync/runtime/agent_node.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+std::atomic<long> g_frees{0};
+
+void count(std::atomic<long>& counter) {
+  if (g_counting.load(std::memory_order_relaxed)) counter.fetch_add(1, std::memory_order_relaxed);
+}
 }  // namespace
 
-void* operator new(std::size_t size) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
+// glibc's allocator under its own names; glibc supports replacing the public ones this way.
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* p);
+
+void* malloc(std::size_t size) noexcept {
+  count(g_allocations);
+  return __libc_malloc(size);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  count(g_allocations);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  count(g_allocations);
+  return __libc_realloc(p, size);
+}
+void free(void* p) noexcept {
+  if (p) count(g_frees);
+  __libc_free(p);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  count(g_allocations);
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  count(g_allocations);
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
+  count(g_allocations);
+  void* p = __libc_memalign(alignment, size);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}  // extern "C"
+
+namespace {
+/// Counts calls into the allocator, and forbids Eigen's allocations, while it lives.
+class CountingScope {
+ public:
+  CountingScope() {
+    g_allocations = 0;
+    g_frees = 0;
+    Eigen::internal::set_is_malloc_allowed(false);
+    g_counting = true;
+  }
+  ~CountingScope() { stop(); }
+  CountingScope(const CountingScope&) = delete;
+  CountingScope& operator=(const CountingScope&) = delete;
+
+  /// Ends counting early (the scope's destructor would otherwise).
+  void stop() {
+    g_counting = false;
+    Eigen::internal::set_is_malloc_allowed(true);
+  }
+  long allocations() const { return g_allocations.load(); }
+  long frees() const { return g_frees.load(); }
+};
+
+/// Keeps the compiler from dropping an allocation whose result is unused.
+void* volatile g_sink = nullptr;
+}  // namespace
 
 namespace tasksync {
 namespace {
@@ -46,12 +121,12 @@ long allocations_per_500_steps(const std::string& scenario) {
     }
   };
   step(0);  // the first step may size lazily built buffers
-  g_allocations = 0;
-  g_counting = true;
+  CountingScope counting;
   for (long k = 1; k <= 500; ++k) step(k);
-  g_counting = false;
+  counting.stop();
   EXPECT_GT(telemetry[0].r.norm(), 0.0);
-  return g_allocations.load();
+  EXPECT_EQ(counting.frees(), 0);
+  return counting.allocations();
 }
 
 TEST(Allocation, ControlStepDoesNotAllocate) {
@@ -90,21 +165,72 @@ TEST(Allocation, ValidatedReceivePathDoesNotAllocate) {
     for (size_t i = 0; i < nodes.size(); ++i) nodes[i]->finish_step(k, false, telemetry[i]);
   };
   step(0);
-  g_allocations = 0;
-  g_counting = true;
+  CountingScope counting;
   for (long k = 1; k <= 500; ++k) step(k);
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  counting.stop();
+  EXPECT_EQ(counting.allocations(), 0);
+  EXPECT_EQ(counting.frees(), 0);
   EXPECT_EQ(accepted, 501 * static_cast<long>(receiver.incoming_links().size()));
 }
 
-TEST(Allocation, CounterSeesAllocations) {  // the instrument works
-  g_allocations = 0;
-  g_counting = true;
-  auto* p = new std::vector<double>(100);
-  g_counting = false;
-  delete p;
-  EXPECT_GE(g_allocations.load(), 2);
+// The instrument works: every entry point of the C allocator is counted, whoever calls it.
+TEST(Allocation, CounterSeesEveryEntryPoint) {
+  CountingScope counting;
+  void* p = std::malloc(64);
+  p = std::realloc(p, 128);
+  g_sink = p;
+  std::free(p);
+  g_sink = p = std::calloc(4, 16);
+  std::free(p);
+  g_sink = p = std::aligned_alloc(64, 64);
+  std::free(p);
+  ASSERT_EQ(posix_memalign(&p, 64, 64), 0);
+  g_sink = p;
+  std::free(p);
+  auto* v = new std::vector<double>(100);
+  g_sink = v;
+  delete v;
+  counting.stop();
+  EXPECT_EQ(counting.allocations(), 7);
+  EXPECT_EQ(counting.frees(), 6);
+}
+
+TEST(Allocation, CounterSeesEigenAndKdl) {
+  CountingScope counting;
+  Eigen::internal::set_is_malloc_allowed(true);  // this test counts them; the next forbids them
+  {
+    Eigen::VectorXd v(100);
+    g_sink = v.data();
+  }
+  const long eigen = counting.allocations();
+  {
+    KDL::Jacobian jacobian(3);  // sized inside libkdl, a shared library
+    g_sink = jacobian.data.data();
+  }
+  counting.stop();
+  EXPECT_EQ(eigen, 1);
+  EXPECT_EQ(counting.allocations(), 2);
+  EXPECT_EQ(counting.frees(), 2);
+}
+
+// Eigen's check is live, in this file and in the libraries' code: KdlReference::tip_jacobian
+// returns a dynamic-size matrix.
+TEST(AllocationDeathTest, EigenAllocationIsForbiddenInTheStep) {
+  EXPECT_DEATH(
+      {
+        CountingScope counting;
+        Eigen::VectorXd v(100);
+        g_sink = v.data();
+      },
+      "heap allocation is forbidden");
+  KdlReference kdl(test::table1_agent1());
+  const VecQ q = VecQ::Zero(3);
+  EXPECT_DEATH(
+      {
+        CountingScope counting;
+        g_sink = kdl.tip_jacobian(q).data();
+      },
+      "heap allocation is forbidden");
 }
 
 }  // namespace
