@@ -21,7 +21,7 @@ if [ -n "${BUILD_DIR:-}" ]; then
   build=$BUILD_DIR
   "$root/deploy/install-deps.sh"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" -j"${JOBS:-$(nproc)}" --target tasksync tasksync_bench tasksync_netem_bench
+  cmake --build "$build" -j"${JOBS:-$(nproc)}" --target tasksync tasksync_bench tasksync_netem_bench tasksync_wire_bench
 else
   build=$root/build
   "$root/deploy/build.sh"
@@ -44,12 +44,21 @@ echo "kernel:   $(uname -r)"
 echo "compiler: $(c++ --version | head -n 1)"
 echo "load:     $(cut -d ' ' -f 1-3 /proc/loadavg)"
 
+# A Google Benchmark binary, 5 repetitions: prints the medians, keeps OUT/NAME.json and .txt.
+micro() {
+  "$1" --benchmark_repetitions=5 --benchmark_display_aggregates_only=true \
+    --benchmark_out="$out/$2.json" --benchmark_out_format=json | grep -E '^-|^Benchmark|_median' \
+    | tee "$out/$2.txt"
+}
+
 echo
 echo "== micro-benchmarks (median of 5 repetitions; raw results in $out/bench.json)"
-"$bench" --benchmark_repetitions=5 --benchmark_display_aggregates_only=true \
-  --benchmark_out="$out/bench.json" --benchmark_out_format=json | grep -E '^-|^Benchmark|_median' \
-  | tee "$out/bench.txt"
+micro "$bench" bench
 step_ns=$(awk '$1 == "BM_AgentStep/links:3_median" { print $2 }' "$out/bench.txt")
+
+echo
+echo "== the rest of a real-time period: encode, validate, telemetry, DDS ($out/wire_bench.json)"
+micro "$build/tests/bench/tasksync_wire_bench" wire_bench
 
 echo
 echo "== tasksync sim $(basename "$scenario"), $runs runs"

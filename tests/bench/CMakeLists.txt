@@ -12,3 +12,10 @@ add_executable(tasksync_netem_bench netem_bench.cpp)
 target_link_libraries(tasksync_netem_bench PRIVATE tasksync::runtime benchmark::benchmark)
 target_compile_definitions(tasksync_netem_bench
   PRIVATE TASKSYNC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+
+# The rest of a real-time period: encode, validate, telemetry batch, and DDS publish and take
+# against a peer process on loopback (docs/performance.md, "The control thread, per period").
+add_executable(tasksync_wire_bench wire_bench.cpp)
+target_link_libraries(tasksync_wire_bench PRIVATE tasksync::distributed benchmark::benchmark)
+target_compile_definitions(tasksync_wire_bench
+  PRIVATE TASKSYNC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
