@@ -44,7 +44,9 @@ double check_properties(const JitterBufferOptions& options, unsigned seed) {
     ++read_ok;
     // The value read stands for send time t - delay (value = send time, linear in time).
     EXPECT_NEAR(value, t - delay, 1e-9);
-    if (!options.arrival_order) EXPECT_GE(value, last_send_time_read - 1e-12) << "went back in send time at " << t;
+    if (!options.arrival_order) {
+      EXPECT_GE(value, last_send_time_read - 1e-12) << "went back in send time at " << t;
+    }
     EXPECT_LE(delay, options.max_age + 1e-12);
     EXPECT_GE(delay, 0.2 - 0.06 - 1e-12);
     last_send_time_read = value;
