@@ -36,10 +36,11 @@ tasksync_test(runtime_tests
   runtime/omni_experiment_test.cpp
   runtime/cli_test.cpp)
 add_dependencies(runtime_tests tasksync)
+tasksync_test(transport_tests transport/transport_test.cpp)
+target_link_libraries(transport_tests PRIVATE tasksync::transport)
 tasksync_test(distributed_tests
   distributed/wire_test.cpp
   distributed/input_validator_test.cpp
-  distributed/transport_test.cpp
   distributed/clock_sync_test.cpp
   distributed/integration_test.cpp)
 target_link_libraries(distributed_tests PRIVATE tasksync::distributed)
