@@ -38,6 +38,11 @@ tasksync_test(runtime_tests
 add_dependencies(runtime_tests tasksync)
 tasksync_test(transport_tests transport/transport_test.cpp)
 target_link_libraries(transport_tests PRIVATE tasksync::transport)
+# The other end of the tests where a reliable writer runs out of room.
+add_executable(transport_stalled_reader transport/stalled_reader.cpp)
+target_link_libraries(transport_stalled_reader PRIVATE tasksync::transport)
+target_compile_definitions(transport_tests PRIVATE TASKSYNC_STALLED_READER_BIN="$<TARGET_FILE:transport_stalled_reader>")
+add_dependencies(transport_tests transport_stalled_reader)
 tasksync_test(distributed_tests
   distributed/wire_test.cpp
   distributed/input_validator_test.cpp

@@ -1,12 +1,20 @@
 // The transport boundary over the in-memory bus and over real Cyclone DDS on loopback.
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <initializer_list>
+#include <stdexcept>
 #include <thread>
 
 #include "tasksync/transport/dds_transport.hpp"
 #include "tasksync/transport/memory_transport.hpp"
+
+extern char** environ;
 
 namespace tasksync::transport {
 namespace {
@@ -17,6 +25,53 @@ struct Collect final : Sink {
     got.push_back({key, {bytes.begin(), bytes.end()}});
   }
 };
+
+/// Throws on the message whose first byte is `poison`, after noting it as every other.
+struct ThrowOn final : Sink {
+  explicit ThrowOn(std::uint8_t poison) : poison(poison) {}
+  std::uint8_t poison;
+  std::vector<std::uint8_t> firsts;  ///< first byte of each message handed over
+  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+    firsts.push_back(bytes[0]);
+    if (bytes[0] == poison) throw std::runtime_error("the sink fails");
+  }
+};
+
+std::vector<std::uint8_t> firsts(const Collect& c) {
+  std::vector<std::uint8_t> out;
+  for (const auto& [key, bytes] : c.got) out.push_back(bytes[0]);
+  return out;
+}
+
+/// Telemetry messages 0..4 from `writer`; sinks at `reader` throw on 2, then on 3: each take()
+/// passes the exception on and hands what follows to the next take(), which still works after.
+void check_sink_that_throws(Transport& writer, Transport& reader) {
+  for (std::uint8_t k = 0; k < 5; ++k) ASSERT_TRUE(writer.publish(Channel::kTelemetry, 1, std::vector<std::uint8_t>{k}));
+  writer.flush();
+  ThrowOn on_2(2);
+  bool threw = false;
+  for (int tries = 0; tries < 200 && !threw; ++tries) {
+    reader.wait(std::chrono::milliseconds(10));
+    try {
+      reader.take(Channel::kTelemetry, on_2);
+    } catch (const std::runtime_error&) {
+      threw = true;
+    }
+  }
+  ASSERT_TRUE(threw);
+  EXPECT_EQ(on_2.firsts, (std::vector<std::uint8_t>{0, 1, 2}));
+  ThrowOn on_3(3);
+  EXPECT_THROW(reader.take(Channel::kTelemetry, on_3), std::runtime_error);
+  EXPECT_EQ(on_3.firsts, (std::vector<std::uint8_t>{3}));
+  ASSERT_TRUE(writer.publish(Channel::kTelemetry, 1, std::vector<std::uint8_t>{5}));
+  writer.flush();
+  Collect rest;
+  for (int tries = 0; tries < 200 && rest.got.size() < 2; ++tries) {
+    reader.wait(std::chrono::milliseconds(10));
+    reader.take(Channel::kTelemetry, rest);
+  }
+  EXPECT_EQ(firsts(rest), (std::vector<std::uint8_t>{4, 5}));
+}
 
 /// A topic prefix no other test (or concurrent run) uses.
 std::string unique_run_id(const char* test) { return std::string(test) + std::to_string(getpid()); }
@@ -36,6 +91,12 @@ TEST(MemoryTransport, DeliversInOrderToEveryEndpoint) {
   EXPECT_EQ(b->take(Channel::kTelemetry, got), 0);
 }
 
+TEST(MemoryTransport, SinkThatThrowsLosesNothingAfterIt) {
+  MemoryBus bus;
+  auto a = bus.connect(), b = bus.connect();
+  check_sink_that_throws(*a, *b);
+}
+
 DdsOptions endpoint(const std::string& run_id, bool realtime, bool write, bool read) {
   DdsOptions o;
   o.run_id = run_id;
@@ -49,14 +110,23 @@ DdsOptions endpoint(const std::string& run_id, bool realtime, bool write, bool r
   return o;
 }
 
+/// Waits (2 s at most) until `writer`'s endpoints on `channels` have each matched a reader.
+bool matched(const DdsTransport& writer, std::initializer_list<Channel> channels) {
+  for (int tries = 0; tries < 200; ++tries) {
+    if (std::all_of(channels.begin(), channels.end(), [&](Channel c) { return writer.matched_readers(c) >= 1; })) {
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 TEST(DdsTransport, RoundTripOverLoopback) {
   const std::string run = unique_run_id("roundtrip");
   DdsTransport writer(endpoint(run, false, true, false));
   DdsTransport reader(endpoint(run, false, false, true));
-  for (int tries = 0; tries < 200 && writer.matched_readers(Channel::kOutput) < 1; ++tries) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_EQ(writer.matched_readers(Channel::kOutput), 1);
+  ASSERT_TRUE(matched(writer, {Channel::kOutput}));
+  EXPECT_EQ(writer.matched_readers(Channel::kOutput), 1);
   EXPECT_EQ(reader.matched_writers(Channel::kOutput), 1);
   std::vector<std::uint8_t> payload(200);
   for (int k = 0; k < 100; ++k) {
@@ -118,6 +188,97 @@ TEST(DdsTransport, LateJoinerGetsTransientLocalControl) {
   }
   ASSERT_EQ(got.got.size(), 1u);
   EXPECT_EQ(got.got[0].second, (std::vector<std::uint8_t>{9, 9}));
+}
+
+TEST(DdsTransport, SinkThatThrowsLosesNothingAfterIt) {
+  const std::string run = unique_run_id("throwing_sink");
+  DdsTransport writer(endpoint(run, false, true, false));
+  DdsTransport reader(endpoint(run, false, false, true));
+  ASSERT_TRUE(matched(writer, {Channel::kTelemetry}));
+  check_sink_that_throws(writer, reader);
+}
+
+/// A reader in another process (stalled_reader.cpp) that matches `run`'s telemetry and control
+/// writers, then stops: it acknowledges nothing from then on. Killed when this goes.
+class StalledReader {
+ public:
+  explicit StalledReader(const std::string& run) {
+    std::string bin = TASKSYNC_STALLED_READER_BIN;
+    std::vector<char*> args{bin.data(), const_cast<char*>(run.c_str()), nullptr};
+    if (posix_spawn(&pid_, args[0], nullptr, nullptr, args.data(), environ) != 0) pid_ = -1;
+  }
+  ~StalledReader() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  StalledReader(const StalledReader&) = delete;
+  StalledReader& operator=(const StalledReader&) = delete;
+  /// Waits until the process has stopped itself (it matched both writers): false if it ended.
+  bool stopped() {
+    int status = 0;
+    if (pid_ <= 0 || waitpid(pid_, &status, WUNTRACED) != pid_) return false;
+    if (WIFSTOPPED(status)) return true;
+    pid_ = -1;  // reaped
+    return false;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+/// A writer of telemetry and control that never waits for room on telemetry, and a stalled
+/// reader of both in another process.
+struct StalledRun {
+  explicit StalledRun(const char* test)
+      : writer([&] {
+          DdsOptions o = endpoint(unique_run_id(test), false, true, false);
+          o.telemetry_blocking = 0.0;
+          return o;
+        }()),
+        reader(unique_run_id(test)) {}
+  /// The reader has stopped, and the writer knows it as matched on both channels.
+  bool stalled() { return reader.stopped() && matched(writer, {Channel::kTelemetry, Channel::kControl}); }
+  DdsTransport writer;
+  StalledReader reader;
+};
+
+TEST(DdsTransport, TelemetryWithNoRoomIsDropped) {
+  StalledRun run("telemetry_no_room");
+  ASSERT_TRUE(run.stalled());
+  const std::vector<std::uint8_t> payload(16 * 1024);
+  int sent = 0;
+  while (sent < 1000 && run.writer.publish(Channel::kTelemetry, 1, payload)) ++sent;
+  EXPECT_LT(sent, 1000) << "16 MB unacknowledged and still room";
+  EXPECT_FALSE(run.writer.publish(Channel::kTelemetry, 1, payload));
+}
+
+// Cyclone never blocks a keep-last writer, and control's is one: a stalled reader cannot make a
+// control publish fail for want of room (a keep-all one would throw here after 10 s).
+TEST(DdsTransport, ControlToStalledReaderIsNotDropped) {
+  StalledRun run("control_stalled");
+  ASSERT_TRUE(run.stalled());
+  const std::vector<std::uint8_t> payload(16 * 1024);
+  // A new key each time, so that no message replaces an unacknowledged one of its key.
+  int sent = 0;
+  for (std::uint32_t key = 0; key < 100; ++key) sent += run.writer.publish(Channel::kControl, key, payload);
+  EXPECT_EQ(sent, 100);
+}
+
+TEST(DdsTransport, ControlThatCannotBeSentThrows) {
+  DdsOptions o = endpoint(unique_run_id("control_oversize"), false, true, false);
+  // Cyclone refuses to send samples above MaxSampleSize.
+  o.config = loopback_config();
+  o.config.replace(o.config.find("</Domain>"), 0, "<Internal><MaxSampleSize>1024 B</MaxSampleSize></Internal>");
+  DdsTransport writer(o);
+  EXPECT_TRUE(writer.publish(Channel::kControl, 1, std::vector<std::uint8_t>(100)));
+  std::string error;
+  try {
+    writer.publish(Channel::kControl, 1, std::vector<std::uint8_t>(4096));
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("DDS write on control failed: "), std::string::npos) << error;
 }
 
 }  // namespace

@@ -5,9 +5,11 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "envelope.h"
 #include "loopback_config.hpp"
@@ -15,13 +17,57 @@
 namespace tasksync::transport {
 namespace {
 
-/// Every Cyclone return code passes through here (STYLE 5).
+std::string failure(dds_return_t rc, const char* what) {
+  return std::string("DDS ") + what + " failed: " + dds_strretcode(rc) + " (" + std::to_string(rc) + ")";
+}
+
+/// Every Cyclone return code passes through here or, where nothing may throw, through report()
+/// (STYLE 5). Returns `rc` (an entity or a count) when it is not an error.
 dds_entity_t check(dds_entity_t rc, const char* what) {
   if (rc >= 0) return rc;
-  const std::string message = std::string("DDS ") + what + " failed: " + dds_strretcode(rc);
-  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw SecurityError(message);  // access control said no
-  throw std::runtime_error(message);
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw SecurityError(failure(rc, what));  // access control said no
+  throw std::runtime_error(failure(rc, what));
 }
+
+/// For destructors and for cleaning up while another error is on its way: a failure is said on
+/// stderr, and what follows goes on.
+void report(dds_return_t rc, const char* what) noexcept {
+  if (rc < 0) std::fprintf(stderr, "tasksync: %s\n", failure(rc, what).c_str());
+}
+
+using Qos = std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)>;
+Qos make_qos() { return {dds_create_qos(), &dds_delete_qos}; }
+
+/// One batch of samples that dds_take loaned from Cyclone, given back on every way out of the
+/// scope, so that a sink's exception cannot keep Cyclone's buffers.
+class Loan {
+ public:
+  static constexpr int kBatch = 64;
+  explicit Loan(dds_entity_t reader) : reader_(reader) {
+    size_ = check(dds_take(reader_, samples_, infos_, kBatch, kBatch), "take");
+  }
+  ~Loan() {
+    if (size_ > 0) report(dds_return_loan(reader_, samples_, size_), "return_loan");
+  }
+  Loan(const Loan&) = delete;
+  Loan& operator=(const Loan&) = delete;
+
+  int size() const { return size_; }
+  /// The i-th sample, or nullptr where DDS says only that an instance changed state.
+  const tasksync_Envelope* operator[](int i) const {
+    return infos_[i].valid_data ? static_cast<const tasksync_Envelope*>(samples_[i]) : nullptr;
+  }
+  /// Gives the samples back now, where a failure can throw.
+  void give_back() {
+    if (const int n = std::exchange(size_, 0); n > 0) check(dds_return_loan(reader_, samples_, n), "return_loan");
+  }
+
+ private:
+  dds_entity_t reader_;
+  void* samples_[kBatch] = {nullptr};  // a null first entry asks Cyclone for a loan
+  dds_sample_info_t infos_[kBatch];
+  int size_ = 0;
+};
 
 const char* channel_name(int c) {
   static const char* const names[kChannelCount] = {"output", "telemetry", "control"};
@@ -29,8 +75,9 @@ const char* channel_name(int c) {
 }
 
 /// QoS per topic, documented in docs/transport.md.
-dds_qos_t* channel_qos(int c, const DdsOptions& o, bool reader) {
-  dds_qos_t* qos = dds_create_qos();
+Qos channel_qos(int c, const DdsOptions& o, bool reader) {
+  Qos owned = make_qos();
+  dds_qos_t* qos = owned.get();
   const bool output = c == static_cast<int>(Channel::kOutput);
   if (output && o.output_deadline > 0.0) dds_qset_deadline(qos, static_cast<dds_duration_t>(o.output_deadline * 1e9));
   if (output && o.output_liveliness_lease > 0.0) {
@@ -51,14 +98,15 @@ dds_qos_t* channel_qos(int c, const DdsOptions& o, bool reader) {
                          telemetry && !reader ? static_cast<dds_duration_t>(o.telemetry_blocking * 1e9) : DDS_SECS(30));
     dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
   }
-  return qos;
+  return owned;
 }
 
 /// Participant QoS that loads Cyclone's security plugins (dds_security_auth, _ac, _crypto, from
 /// libddsc0debian) with one identity's files: on the participant rather than in the XML, so
 /// that whichever domain config is in use (loopback, LAN, CYCLONEDDS_URI) stays as it is.
-dds_qos_t* security_qos(const DdsSecurity& s) {
-  dds_qos_t* qos = dds_create_qos();
+Qos security_qos(const DdsSecurity& s) {
+  Qos owned = make_qos();
+  dds_qos_t* qos = owned.get();
   const auto prop = [qos](const std::string& name, const std::string& value) {
     dds_qset_prop(qos, name.c_str(), value.c_str());
   };
@@ -78,7 +126,7 @@ dds_qos_t* security_qos(const DdsSecurity& s) {
   prop("dds.sec.access.governance", file(s.governance));
   prop("dds.sec.access.permissions", file(s.permissions));
   plugin("crypto", "crypto", "crypto");
-  return qos;
+  return owned;
 }
 
 /// While alive, holds back the errors Cyclone logs (other messages still go to stderr): when DDS
@@ -144,6 +192,12 @@ struct DdsTransport::Entities {
   dds_entity_t waitset = 0;
   std::array<dds_entity_t, kChannelCount> writers{};
   std::array<std::vector<dds_entity_t>, kChannelCount> readers;  ///< outputs: one per sender
+  /// Taken but not handed over, because the sink threw on an earlier message of their batch.
+  struct Message {
+    std::uint32_t key;
+    std::vector<std::uint8_t> bytes;
+  };
+  std::array<std::deque<Message>, kChannelCount> pending;
   std::vector<SenderStatus> senders;  ///< per output reader: the last status read
 };
 
@@ -162,14 +216,13 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
   dds_write_set_batch(o.batch_writes);
   std::string topic_in_setup;  ///< for a refusal's message
   try {
-    dds_qos_t* participant_qos = o.security ? security_qos(*o.security) : dds_create_qos();
+    const Qos participant_qos = o.security ? security_qos(*o.security) : make_qos();
     // Cyclone takes a participant's lease from its liveliness QoS.
     if (o.participant_lease > 0.0) {
-      dds_qset_liveliness(participant_qos, DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(o.participant_lease * 1e9));
+      dds_qset_liveliness(participant_qos.get(), DDS_LIVELINESS_AUTOMATIC,
+                          static_cast<dds_duration_t>(o.participant_lease * 1e9));
     }
-    e_->participant = dds_create_participant(o.domain, participant_qos, nullptr);
-    dds_delete_qos(participant_qos);
-    check(e_->participant, "create_participant");
+    e_->participant = check(dds_create_participant(o.domain, participant_qos.get(), nullptr), "create_participant");
     e_->waitset = check(dds_create_waitset(e_->participant), "create_waitset");
     const std::string prefix = "tasksync_" + o.run_id + "_";
     auto topic_named = [&](const std::string& name) {
@@ -182,10 +235,8 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
       if (o.write[c]) {
         const dds_entity_t topic =
             topic_named(output ? "output_" + std::to_string(o.output_sender) : channel_name(c));
-        dds_qos_t* qos = channel_qos(c, o, false);
-        e_->writers[c] = dds_create_writer(e_->participant, topic, qos, nullptr);
-        dds_delete_qos(qos);
-        check(e_->writers[c], "create_writer");
+        e_->writers[c] = check(dds_create_writer(e_->participant, topic, channel_qos(c, o, false).get(), nullptr),
+                               "create_writer");
       }
       if (!o.read[c]) continue;
       std::vector<std::string> names;
@@ -195,10 +246,9 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
         names.push_back(channel_name(c));
       }
       for (const std::string& name : names) {
-        dds_qos_t* qos = channel_qos(c, o, true);
-        const dds_entity_t reader = dds_create_reader(e_->participant, topic_named(name), qos, nullptr);
-        dds_delete_qos(qos);
-        check(reader, "create_reader");
+        const dds_entity_t reader =
+            check(dds_create_reader(e_->participant, topic_named(name), channel_qos(c, o, true).get(), nullptr),
+                  "create_reader");
         e_->readers[c].push_back(reader);
         const dds_entity_t condition = check(dds_create_readcondition(reader, DDS_ANY_STATE), "create_readcondition");
         check(dds_waitset_attach(e_->waitset, condition, c), "waitset_attach");
@@ -206,8 +256,8 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
     }
   } catch (const std::exception& e) {
     const std::string security_errors = security_log ? security_log->errors() : "";
-    if (e_->participant > 0) dds_delete(e_->participant);
-    if (e_->domain > 0) dds_delete(e_->domain);
+    if (e_->participant > 0) report(dds_delete(e_->participant), "delete participant");
+    if (e_->domain > 0) report(dds_delete(e_->domain), "delete domain");
     // Cyclone refuses a participant with a bare error and logs why; an endpoint, with a code.
     if (o.security && (!security_errors.empty() || dynamic_cast<const SecurityError*>(&e))) {
       const DdsSecurity& s = *o.security;
@@ -225,8 +275,8 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
 }
 
 DdsTransport::~DdsTransport() {
-  dds_delete(e_->participant);  // deletes every child entity
-  if (e_->domain > 0) dds_delete(e_->domain);
+  report(dds_delete(e_->participant), "delete participant");  // deletes every child entity
+  if (e_->domain > 0) report(dds_delete(e_->domain), "delete domain");
 }
 
 bool DdsTransport::publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) {
@@ -238,32 +288,50 @@ bool DdsTransport::publish(Channel channel, std::uint32_t key, std::span<const s
   message.payload._length = message.payload._maximum = static_cast<std::uint32_t>(bytes.size());
   message.payload._release = false;
   const dds_return_t rc = dds_write(writer, &message);
-  if (rc == DDS_RETCODE_TIMEOUT) return false;  // a reliable writer with no room in time
-  check(rc, "write");
+  // No room at a reliable reader in time: telemetry and outputs may be dropped (telemetry's
+  // publisher counts it); control may not, a lost READY, START or STOP would go unnoticed.
+  // (Cyclone never blocks a keep-last writer such as control's: there only other errors throw.)
+  if (rc == DDS_RETCODE_TIMEOUT && channel != Channel::kControl) return false;
+  // The name is built only on failure: publishing must not allocate.
+  if (rc < 0) check(rc, ("write on " + std::string(channel_name(static_cast<int>(channel)))).c_str());
   return true;
 }
 
 void DdsTransport::flush() {
   for (const dds_entity_t writer : e_->writers) {
-    if (writer > 0) dds_write_flush(writer);
+    if (writer > 0) dds_write_flush(writer);  // returns nothing to check in Cyclone 0.10
   }
 }
 
 int DdsTransport::take(Channel channel, Sink& sink) {
-  constexpr int kBatch = 64;
+  auto& pending = e_->pending[static_cast<int>(channel)];
   int total = 0;
+  while (!pending.empty()) {
+    const Entities::Message message = std::move(pending.front());
+    pending.pop_front();  // first: the message a sink throws on counts as taken
+    sink.on_message(message.key, message.bytes);
+    ++total;
+  }
   for (const dds_entity_t reader : e_->readers[static_cast<int>(channel)]) {
-    for (int n = kBatch; n == kBatch;) {
-      void* samples[kBatch] = {nullptr};  // loaned by Cyclone
-      dds_sample_info_t infos[kBatch];
-      n = check(dds_take(reader, samples, infos, kBatch, kBatch), "take");
-      for (int i = 0; i < n; ++i) {
-        if (!infos[i].valid_data) continue;
-        const auto* message = static_cast<const tasksync_Envelope*>(samples[i]);
-        sink.on_message(message->key, {message->payload._buffer, message->payload._length});
+    for (bool full = true; full;) {
+      Loan loan(reader);
+      full = loan.size() == Loan::kBatch;
+      for (int i = 0; i < loan.size(); ++i) {
+        if (!loan[i]) continue;
+        try {
+          sink.on_message(loan[i]->key, {loan[i]->payload._buffer, loan[i]->payload._length});
+        } catch (...) {
+          // DDS holds these no more: keep them for the next take(), as the in-memory bus does.
+          for (int rest = i + 1; rest < loan.size(); ++rest) {
+            if (const tasksync_Envelope* m = loan[rest]) {
+              pending.push_back({m->key, {m->payload._buffer, m->payload._buffer + m->payload._length}});
+            }
+          }
+          throw;
+        }
         ++total;
       }
-      if (n > 0) dds_return_loan(reader, samples, n);
+      loan.give_back();
     }
   }
   return total;
@@ -310,7 +378,8 @@ QosSummary DdsTransport::qos(Channel channel, bool reader) const {
   const auto& readers = e_->readers[static_cast<int>(channel)];
   const dds_entity_t entity = reader ? (readers.empty() ? 0 : readers.front()) : e_->writers[static_cast<int>(channel)];
   if (entity <= 0) throw std::logic_error("no endpoint on this channel");
-  dds_qos_t* qos = dds_create_qos();
+  const Qos owned = make_qos();
+  dds_qos_t* qos = owned.get();
   check(dds_get_qos(entity, qos), "get_qos");
   QosSummary out;
   dds_reliability_kind_t reliability;
@@ -324,7 +393,6 @@ QosSummary DdsTransport::qos(Channel channel, bool reader) const {
     out.depth = depth;
   }
   if (dds_qget_durability(qos, &durability)) out.transient_local = durability == DDS_DURABILITY_TRANSIENT_LOCAL;
-  dds_delete_qos(qos);
   return out;
 }
 

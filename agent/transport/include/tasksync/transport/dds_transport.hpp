@@ -87,6 +87,7 @@ class DdsTransport final : public Transport {
   /// @throws std::runtime_error naming the DDS call and its return code; SecurityError when DDS
   /// Security refuses the participant or an endpoint.
   explicit DdsTransport(const DdsOptions& options);
+  /// Says on stderr which DDS call failed, if one does: it cannot throw.
   ~DdsTransport() override;
 
   bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;

@@ -34,12 +34,16 @@ class Sink {
 class Transport {
  public:
   virtual ~Transport() = default;
-  /// Sends one message; false when a reliable channel had no room for it within its blocking
-  /// time (it is dropped). @throws std::runtime_error when the transport fails.
+  /// Sends one message. On kTelemetry and kOutput: false when a reliable channel had no room
+  /// for it within its blocking time (it is dropped; the caller counts it). On kControl that is
+  /// an error instead: a lost READY, START or STOP must stop the process, not go unnoticed.
+  /// @throws std::runtime_error when the transport fails, or a control message could not be sent.
   virtual bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) = 0;
   /// Sends what publish() may have held back (write batching); a no-op when nothing is held.
   virtual void flush() = 0;
   /// Hands every message received on `channel` since the last call to `sink`; returns the count.
+  /// An exception from `sink` passes through: the message it threw on counts as taken, and the
+  /// messages after it are handed over by the next take(), in order.
   virtual int take(Channel channel, Sink& sink) = 0;
   /// Blocks until a message may be waiting on a read channel, or until `timeout`.
   virtual void wait(std::chrono::milliseconds timeout) = 0;
