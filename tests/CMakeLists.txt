@@ -58,6 +58,7 @@ target_compile_definitions(transport_tests PRIVATE TASKSYNC_STALLED_READER_BIN="
 add_dependencies(transport_tests transport_stalled_reader)
 tasksync_test(distributed_tests
   distributed/wire_test.cpp
+  distributed/agent_process_test.cpp
   distributed/input_validator_test.cpp
   distributed/clock_sync_test.cpp
   distributed/integration_test.cpp)

@@ -91,6 +91,33 @@ TEST(MemoryTransport, DeliversInOrderToEveryEndpoint) {
   EXPECT_EQ(b->take(Channel::kTelemetry, got), 0);
 }
 
+// As over DDS: an endpoint reads the outputs of the senders it subscribes to, everything on the
+// other channels, and counts the others as matched; the peers hook runs on take and wait.
+TEST(MemoryTransport, SubscriptionsMatchesAndThePeersHook) {
+  MemoryBus bus;
+  auto agent = bus.connect({2, 4});
+  EXPECT_EQ(agent->matched_writers(Channel::kOutput), 0);
+  auto peer = bus.connect();
+  EXPECT_EQ(agent->matched_readers(Channel::kTelemetry), 1);
+  int hook_runs = 0;
+  bus.set_peers([&] {
+    ++hook_runs;
+    for (const std::uint32_t sender : {2u, 3u, 4u}) peer->publish(Channel::kOutput, sender, std::vector<std::uint8_t>{1});
+    Collect ignored;
+    peer->take(Channel::kOutput, ignored);  // not re-entered
+  });
+  agent->wait(std::chrono::milliseconds(1));
+  EXPECT_EQ(hook_runs, 1);
+  Collect got;
+  EXPECT_EQ(agent->take(Channel::kOutput, got), 4);  // the hook ran again first: twice 2 and 4
+  EXPECT_EQ(hook_runs, 2);
+  for (const auto& [key, bytes] : got.got) EXPECT_NE(key, 3u);
+  EXPECT_TRUE(agent->sender_status(1).alive);
+  agent->set_sender_status(1, {false, 0, 1});
+  EXPECT_FALSE(agent->sender_status(1).alive);
+  EXPECT_THROW(agent->sender_status(2), std::out_of_range);
+}
+
 TEST(MemoryTransport, SinkThatThrowsLosesNothingAfterIt) {
   MemoryBus bus;
   auto a = bus.connect(), b = bus.connect();

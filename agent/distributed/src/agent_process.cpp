@@ -144,7 +144,6 @@ int AgentProcess::run() {
   if (!enter()) return 1;
   run_steps();
   drain();
-  fill_report();
   send_report();
   linger();
   return ok() ? 0 : 1;
@@ -363,6 +362,7 @@ void AgentProcess::fill_report() {
 }
 
 void AgentProcess::send_report() {
+  fill_report();
   const auto give_up_at = deadline();
   while (!net_.publish(Channel::kTelemetry, id_, wire::encode_report(report_, codec_)) && !hooks_.interrupted() &&
          std::chrono::steady_clock::now() < give_up_at) {

@@ -22,8 +22,10 @@ class CommunicationGraph {
   int agent_count() const { return n_; }
   int agent_id(int index) const { return ids_[index]; }
   const std::vector<DirectedLink>& links() const { return links_; }
-  /// Indices into links() of the links that agent i receives on.
-  const std::vector<int>& incoming(int i) const { return incoming_[i]; }
+  /// Indices into links() of the links that agent i receives on, in order. A temporary graph
+  /// (`scenario.graph().incoming(i)`) hands out a copy, so a range-for over it cannot dangle.
+  const std::vector<int>& incoming(int i) const& { return incoming_[i]; }
+  std::vector<int> incoming(int i) const&& { return incoming_[i]; }
   /// Unordered neighbour pairs (a < b) joined by a link in either direction.
   std::vector<std::pair<int, int>> neighbour_pairs() const;
 

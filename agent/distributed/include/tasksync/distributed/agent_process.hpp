@@ -57,7 +57,8 @@ class AgentProcess {
   /// Takes the neighbours' samples sent after this agent's last step: all of them under the
   /// virtual clock, those within a grace period in real time.
   void drain();
-  /// Publishes the final report, retrying while the coordinator's reader has no room.
+  /// Builds the final report (links, loop, drops) and publishes it, retrying while the
+  /// coordinator's reader has no room.
   void send_report();
   /// Waits for STOP (or the timeout).
   void linger();

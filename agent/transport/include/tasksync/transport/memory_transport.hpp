@@ -1,9 +1,13 @@
 #pragma once
 // In-process transport for unit tests: every MemoryTransport on one MemoryBus sees what the
-// others publish, in order, with nothing lost.
+// others publish (and what it publishes itself, as a DDS reader of its own participant does), in
+// order, with nothing lost. Like the DDS transport, an endpoint may read only some senders'
+// outputs. A test plays the rest of a group through the bus's peers hook, run whenever an
+// endpoint takes or waits, so a process under test and its stand-in peers share one thread.
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -16,32 +20,48 @@ class MemoryTransport;
 class MemoryBus {
  public:
   /// A new endpoint on this bus; the bus must outlive it.
-  std::unique_ptr<MemoryTransport> connect();
+  /// @param output_subscriptions the senders whose outputs it reads (sender_status() is indexed
+  ///        by this list); empty: every sender's.
+  std::unique_ptr<MemoryTransport> connect(std::vector<std::uint32_t> output_subscriptions = {});
+  /// What the rest of the group does while an endpoint takes or waits; not re-entered when the
+  /// hook itself takes or waits.
+  void set_peers(std::function<void()> peers) { peers_ = std::move(peers); }
 
  private:
   friend class MemoryTransport;
+  void run_peers();
   std::vector<MemoryTransport*> endpoints_;
+  std::function<void()> peers_;
+  bool in_peers_ = false;
 };
 
 class MemoryTransport final : public Transport {
  public:
-  explicit MemoryTransport(MemoryBus& bus);
+  MemoryTransport(MemoryBus& bus, std::vector<std::uint32_t> output_subscriptions);
   ~MemoryTransport() override;
 
   bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;
   int take(Channel channel, Sink& sink) override;
   void flush() override {}
-  void wait(std::chrono::milliseconds) override {}
+  /// Runs the peers hook; never blocks.
+  void wait(std::chrono::milliseconds) override { bus_.run_peers(); }
+  /// The other endpoints on the bus (every endpoint reads and writes every channel).
   int matched_readers(Channel) const override;
   int matched_writers(Channel) const override;
-  SenderStatus sender_status(std::size_t) override { return {}; }
+  SenderStatus sender_status(std::size_t subscription) override { return senders_.at(subscription); }
+  /// What sender_status() reports from now on: a test's stand-in for DDS liveliness.
+  void set_sender_status(std::size_t subscription, SenderStatus status) { senders_.at(subscription) = status; }
 
  private:
   struct Message {
     std::uint32_t key;
     std::vector<std::uint8_t> bytes;
   };
+  bool reads(Channel channel, std::uint32_t key) const;
+
   MemoryBus& bus_;
+  std::vector<std::uint32_t> output_subscriptions_;
+  std::vector<SenderStatus> senders_;
   std::deque<Message> inbox_[kChannelCount];
 };
 
