@@ -254,7 +254,12 @@ bool AgentProcess::step(long k) {
     fail("t = " + std::to_string(k * scenario_.dt) + " s: " + describe(status));
     return false;
   }
-  net_.publish(Channel::kOutput, id_, wire::encode_output(out_, realtime_ns(), codec_));
+  // Real-time outputs are best effort and never refused; a reliable (virtual-clock) output that
+  // found no room within the blocking time is lost, and a neighbour would wait for it forever.
+  if (!net_.publish(Channel::kOutput, id_, wire::encode_output(out_, realtime_ns(), codec_))) {
+    fail("step " + std::to_string(k) + ": the output found no room in the transport: a neighbour takes no samples");
+    return false;
+  }
   ++sent_;
   net_.take(Channel::kOutput, *outputs_);
   // DDS's verdict on each neighbour. The virtual clock keeps its numbers to the link models
