@@ -236,14 +236,7 @@ void AgentProcess::run_steps() {
 }
 
 bool AgentProcess::step(long k) {
-  const long steps = scenario_.steps();
-  if (realtime_) {
-    const std::int64_t deadline_ns = t0_monotonic_ns_ + k * static_cast<std::int64_t>(scenario_.dt * 1e9 + 0.5);
-    sleep_until(deadline_ns);
-    const double late = static_cast<double>(monotonic_ns() - deadline_ns) * 1e-9;
-    lateness_.add(late);
-    if (late > scenario_.dt) ++deadline_misses_;
-  }
+  if (realtime_) sleep_until_period(k);
   AgentNode& node = *node_;
   const bool was_in_graph = node.in_graph();
   const StepStatus status = node.begin_step(k, out_);
@@ -274,13 +267,21 @@ bool AgentProcess::step(long k) {
     fail(hooks_.interrupted() ? "interrupted" : "stopped by the coordinator: " + control_->stop_reason);
     return false;
   }
-  node.finish_step(k, k == steps, telemetry_);
+  node.finish_step(k, k == scenario_.steps(), telemetry_);
   wire::append_step(telemetry_, codec_);
-  if (wire::batch_size(codec_) == wire::kStepsPerTelemetryBatch || k == steps) {
+  if (wire::batch_size(codec_) == wire::kStepsPerTelemetryBatch || k == scenario_.steps()) {
     publish_telemetry_batch();
     net_.flush();
   }
   return true;
+}
+
+void AgentProcess::sleep_until_period(long k) {
+  const std::int64_t deadline_ns = t0_monotonic_ns_ + k * static_cast<std::int64_t>(scenario_.dt * 1e9 + 0.5);
+  sleep_until(deadline_ns);
+  const double late = static_cast<double>(monotonic_ns() - deadline_ns) * 1e-9;
+  lateness_.add(late);
+  if (late > scenario_.dt) ++deadline_misses_;
 }
 
 bool AgentProcess::wait_for_inputs(long k) {

@@ -76,6 +76,8 @@ class AgentProcess {
 
   /// One control step k; false when it ends the run.
   bool step(long k);
+  /// Real-time clock: sleeps to step k's absolute deadline and notes how late it woke.
+  void sleep_until_period(long k);
   /// Virtual clock: waits on the transport until step k's inputs have arrived; false on failure.
   bool wait_for_inputs(long k);
   /// Takes control messages and answers a pending clock probe.
