@@ -60,6 +60,10 @@ tasksync_test(distributed_tests
   distributed/wire_test.cpp
   distributed/input_validator_test.cpp
   distributed/clock_sync_test.cpp
+  distributed/step_aligner_test.cpp
+  distributed/live_graph_test.cpp
+  distributed/run_summary_test.cpp
+  distributed/coordinator_test.cpp
   distributed/integration_test.cpp)
 target_link_libraries(distributed_tests PRIVATE tasksync::distributed)
 add_dependencies(distributed_tests tasksync)

@@ -11,6 +11,11 @@ add_library(tasksync_distributed
   src/process_options.cpp
   src/clock_sync.cpp
   src/agent_process.cpp
+  src/step_aligner.cpp
+  src/live_graph.cpp
+  src/run_summary.cpp
+  src/telemetry_intake.cpp
+  src/live_view.cpp
   src/coordinator.cpp
   src/launcher.cpp
   src/security.cpp

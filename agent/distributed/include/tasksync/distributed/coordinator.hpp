@@ -2,11 +2,82 @@
 // `tasksync coordinator SCENARIO --out DIR`: waits for every agent, starts the run, aligns their
 // telemetry by step index into the run's metrics and files, and stops the run.
 
+#include <chrono>
 #include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
 
+#include "tasksync/distributed/clock_sync.hpp"
+#include "tasksync/distributed/input_validator.hpp"
 #include "tasksync/distributed/process_options.hpp"
+#include "tasksync/distributed/telemetry_intake.hpp"
+#include "tasksync/runtime/run_recorder.hpp"
+#include "tasksync/transport/transport.hpp"
 
 namespace tasksync {
+
+/// The run-control messages the coordinator waits on before START: READY from each agent, or
+/// RUNNING from an agent of a group that runs already.
+class ReadySink final : public transport::Sink {
+ public:
+  ReadySink(const Scenario& scenario, const std::string& run_id, bool realtime);
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override;
+  /// The ids of the agents not ready, comma separated; empty when all are.
+  std::string missing() const;
+
+  wire::ControlValidator validator;  ///< also checks the clock probe's replies
+  /// An agent says the group runs already: this coordinator was restarted and resumes.
+  bool running = false;
+  std::int64_t running_start_wall_ns = 0;  ///< the START that agent saw [ns, CLOCK_REALTIME]
+
+ private:
+  const Scenario& s_;
+  std::vector<bool> ready_;
+};
+
+/// One run as the coordinator sees it, in phases over any transport: wait for the agents (or
+/// find the group running and resume), probe their clocks and START, collect the telemetry, STOP,
+/// write summary.json.
+class Coordinator {
+ public:
+  using SteadyClock = std::chrono::steady_clock;
+  /// Runs the process's pending events (signals, the status server); true once interrupted.
+  using Poll = std::function<bool()>;
+
+  /// Everything passed must outlive the coordinator. `progress`: a progress line on stderr.
+  Coordinator(const Scenario& scenario, const ProcessOptions& options, transport::Transport& net,
+              RunRecorder& recorder, Poll poll, bool progress);
+
+  /// Every phase, then summary.json (also when a phase failed). `wall_start`: when the process
+  /// started (summary.json's wall_seconds). @return exit status: 0 done; 1 failed or interrupted.
+  int run(SteadyClock::time_point wall_start);
+
+  const TelemetryIntake& telemetry() const { return telemetry_; }
+
+ private:
+  void wait_for_agents();
+  void start();
+  void collect();
+  void stop();
+  int summarize(SteadyClock::time_point wall_start);
+  void publish_control(wire::RunControl::Kind kind, std::int64_t start_wall_ns, const std::string& reason);
+  void poll() { interrupted_ = poll_() || interrupted_; }
+
+  const Scenario& s_;
+  const ProcessOptions& options_;
+  transport::Transport& net_;
+  RunRecorder& recorder_;
+  Poll poll_;
+  bool progress_, realtime_;
+  ReadySink ready_;
+  TelemetryIntake telemetry_;
+  bool interrupted_ = false, resumed_ = false, probed_ = false;
+  std::string failure_;  ///< why the run failed; empty while it has not
+  std::string status_;      ///< "ok", "failed" or "incomplete", as STOP said
+  std::vector<ClockEstimate> clocks_;
+  std::int64_t start_wall_ns_ = 0;
+};
 
 /// @return exit status: 0 done; 1 the run failed or was interrupted (summary.json still written,
 ///         "status" "failed" or "incomplete"). @throws ConfigError on bad input.

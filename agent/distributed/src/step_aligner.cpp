@@ -1,0 +1,118 @@
+#include "tasksync/distributed/step_aligner.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "tasksync/distributed/wire.hpp"
+
+namespace tasksync {
+
+StepAligner::StepAligner(const Scenario& scenario, bool realtime, SteadyClock::duration lost_after, Record record)
+    : s_(scenario), record_(std::move(record)), n_(scenario.agents.size()), capacity_(history_capacity(scenario)),
+      slots_(capacity_ * n_), has_(capacity_ * n_, false), filled_(capacity_, 0), last_heard_(n_),
+      finished_(n_, false), gaps_(n_), realtime_(realtime), lost_after_(lost_after),
+      // The ring bounds the lead under either clock; real time gives up on a step after a second.
+      lag_(realtime ? std::min<long>(static_cast<long>(capacity_) - 1, std::lround(1.0 / scenario.dt))
+                    : static_cast<long>(capacity_)) {}
+
+bool StepAligner::file(const StepTelemetry& step, SteadyClock::time_point now) {
+  const int agent = wire::agent_index(s_, step.agent);
+  assert(agent >= 0 && "decode_step admits only the scenario's agents");
+  if (resuming_ && !resume_from(step, agent, now)) return false;
+  if (step.step < next_step_) {
+    if (step.step >= resumed_at_) ++dropped_;  // before: what a restarted coordinator chose not to record
+    return false;
+  }
+  last_heard_[agent] = now;
+  newest_ = std::max(newest_, step.step);
+  // Steps that far behind cannot complete any more.
+  while (!resuming_ && next_step_ + lag_ <= newest_) record_next();
+  const std::size_t slot = (step.step % capacity_) * n_ + agent;
+  if (has_[slot]) {
+    ++dropped_;  // a second copy of a step
+    return false;
+  }
+  slots_[slot] = step;
+  has_[slot] = true;
+  ++filled_[step.step % capacity_];
+  while (!resuming_ && next_step_ <= newest_ && filled_[next_step_ % capacity_] == n_) record_next();
+  return true;
+}
+
+void StepAligner::finished(int index, SteadyClock::time_point now) {
+  finished_[index] = true;
+  last_heard_[index] = now;
+}
+
+void StepAligner::record_without_silent(SteadyClock::time_point now, SteadyClock::duration quiet) {
+  if (resuming_ || next_step_ > s_.steps() || next_step_ > newest_) return;
+  const std::size_t ring = (next_step_ % capacity_) * n_;
+  for (std::size_t a = 0; a < n_; ++a) {
+    const bool waited_for = !has_[ring + a];
+    if (waited_for && now - last_heard_[a] < quiet) return;
+    if (!waited_for && !finished_[a]) return;
+  }
+  while (next_step_ <= newest_) record_next();
+}
+
+std::vector<int> StepAligner::silent_unfinished(SteadyClock::time_point now, SteadyClock::duration quiet) const {
+  std::vector<int> out;
+  for (std::size_t a = 0; a < n_; ++a) {
+    if (!finished_[a] && now - last_heard_[a] >= quiet) out.push_back(static_cast<int>(a));
+  }
+  return out;
+}
+
+bool StepAligner::all_finished() const {
+  return std::all_of(finished_.begin(), finished_.end(), [](bool f) { return f; });
+}
+
+/// While resuming: notes where each agent is. Recording starts two telemetry batches past the
+/// furthest first step heard, from where every agent's batches arrive whole; it is settled once
+/// every agent has been heard from (or, in real time, lost_after_ after the first). Returns
+/// whether `step` is at or past that start.
+bool StepAligner::resume_from(const StepTelemetry& step, int agent, SteadyClock::time_point now) {
+  if (first_heard_.empty()) {
+    first_heard_.assign(n_, -1);
+    resume_started_ = now;
+  }
+  if (first_heard_[agent] < 0) first_heard_[agent] = step.step;
+  const long furthest = *std::max_element(first_heard_.begin(), first_heard_.end());
+  const long start = std::min(s_.steps(), furthest + 2 * wire::kStepsPerTelemetryBatch);
+  for (; next_step_ < start; ++next_step_) {  // what was kept of steps now before the start
+    const std::size_t ring = (next_step_ % capacity_) * n_;
+    std::fill(has_.begin() + static_cast<long>(ring), has_.begin() + static_cast<long>(ring + n_), false);
+    filled_[next_step_ % capacity_] = 0;
+  }
+  resumed_at_ = next_step_;
+  const bool everyone = std::count(first_heard_.begin(), first_heard_.end(), -1) == 0;
+  if (everyone || (realtime_ && now - resume_started_ > lost_after_)) resuming_ = false;
+  return step.step >= next_step_;
+}
+
+/// Records next_step_ with whatever arrived; an agent missing from it enters its gap.
+void StepAligner::record_next() {
+  const std::size_t ring = (next_step_ % capacity_) * n_;
+  const double t = next_step_ * s_.dt;
+  for (std::size_t a = 0; a < n_; ++a) {
+    if (has_[ring + a]) {
+      has_[ring + a] = false;
+      continue;
+    }
+    StepTelemetry& hole = slots_[ring + a];
+    hole.agent = s_.agents[a].id;
+    hole.step = next_step_;
+    hole.t = t;
+    hole.xd = s_.trajectory.at(t).x;
+    hole.present = false;
+    auto& gaps = gaps_[a];
+    if (!gaps.empty() && std::abs(gaps.back().second - (t - s_.dt)) < 0.5 * s_.dt) gaps.back().second = t;
+    else gaps.emplace_back(t, t);
+  }
+  record_(std::span(slots_).subspan(ring, n_));
+  filled_[next_step_ % capacity_] = 0;
+  ++next_step_;
+}
+
+}  // namespace tasksync
