@@ -1,9 +1,13 @@
 // The coordinator's phases over the in-memory transport, the agents played by the test: a
-// restarted coordinator resumes and says so; agents not ready in time are named.
+// restarted coordinator resumes and says so, and a run-control message that cannot be sent fails
+// the run with its summary still written.
 
 #include "tasksync/distributed/coordinator.hpp"
 
 #include <gtest/gtest.h>
+
+#include <set>
+#include <stdexcept>
 
 #include "runtime/run_helpers.hpp"
 #include "tasksync/distributed/wire.hpp"
@@ -13,6 +17,31 @@ namespace tasksync {
 namespace {
 
 using transport::Channel;
+
+/// Passes everything to `inner`, except that publishing a control message of a `failing` kind
+/// throws, as a DDS write that fails does.
+class FailingControl final : public transport::Transport {
+ public:
+  FailingControl(transport::Transport& inner, std::set<wire::RunControl::Kind> failing)
+      : inner_(inner), failing_(std::move(failing)) {}
+  bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override {
+    wire::RunControl m;
+    if (channel == Channel::kControl && wire::decode_control(bytes, m) && failing_.count(m.kind())) {
+      throw std::runtime_error("DDS write on control failed: test");
+    }
+    return inner_.publish(channel, key, bytes);
+  }
+  void flush() override { inner_.flush(); }
+  int take(Channel channel, transport::Sink& sink) override { return inner_.take(channel, sink); }
+  void wait(std::chrono::milliseconds timeout) override { inner_.wait(timeout); }
+  int matched_readers(Channel channel) const override { return inner_.matched_readers(channel); }
+  int matched_writers(Channel channel) const override { return inner_.matched_writers(channel); }
+  transport::SenderStatus sender_status(std::size_t subscription) override { return inner_.sender_status(subscription); }
+
+ private:
+  transport::Transport& inner_;
+  std::set<wire::RunControl::Kind> failing_;
+};
 
 /// The STOP messages seen, by reason.
 struct StopSink final : transport::Sink {
@@ -107,6 +136,34 @@ TEST_F(CoordinatorTest, ARestartedCoordinatorResumesAndPrintsTheRestartWarning) 
             std::string::npos)
       << err;
   EXPECT_EQ(stops(), std::vector<std::string>{"ok"});
+}
+
+TEST_F(CoordinatorTest, AStopThatCannotBeSentFailsTheRunAndTheSummaryIsStillWritten) {
+  control(wire::RunControl::RUNNING, 1);
+  whole_run();
+  FailingControl net(*coordinator_net_, {wire::RunControl::STOP});
+  std::string err;
+  EXPECT_EQ(run(net, err), 1);
+  const nlohmann::json s = summary();
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_EQ(s["error"], "STOP was not sent: DDS write on control failed: test");
+  EXPECT_EQ(s["steps"], s_.steps() + 1 - 40);  // what was recorded is kept
+  EXPECT_NE(err.find("run failed: STOP was not sent"), std::string::npos) << err;
+  EXPECT_TRUE(stops().empty());
+}
+
+TEST_F(CoordinatorTest, AStartThatCannotBeSentFailsTheRunAndNamesBothErrors) {
+  for (const AgentSpec& a : s_.agents) control(wire::RunControl::READY, a.id);
+  FailingControl net(*coordinator_net_, {wire::RunControl::CLOCK_PROBE, wire::RunControl::START,
+                                         wire::RunControl::STOP});
+  std::string err;
+  EXPECT_EQ(run(net, err), 1);
+  const nlohmann::json s = summary();
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_EQ(s["error"], "the run was not started: DDS write on control failed: test; "
+                        "STOP was not sent: DDS write on control failed: test");
+  EXPECT_EQ(s["steps"], 0);
+  EXPECT_EQ(err.find("START"), std::string::npos) << err;  // no START line for scripts to act on
 }
 
 TEST_F(CoordinatorTest, AgentsNotReadyInTimeFailTheRunAndAreNamed) {

@@ -96,20 +96,26 @@ void Coordinator::start() {
   if (!failure_.empty() || interrupted_) return;
   std::vector<std::uint32_t> ids;
   for (const AgentSpec& a : s_.agents) ids.push_back(static_cast<std::uint32_t>(a.id));
-  clocks_ = probe_clocks(net_, options_.run_id, ready_.validator, ids);
-  probed_ = true;
-  std::string offsets;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    char text[96];
-    std::snprintf(text, sizeof text, "%sagent %u %+.3f ms (rtt %.3f ms)", i ? ", " : "", ids[i],
-                  clocks_[i].offset * 1e3, clocks_[i].round_trip * 1e3);
-    offsets += text;
+  try {
+    clocks_ = probe_clocks(net_, options_.run_id, ready_.validator, ids);
+    probed_ = true;
+    std::string offsets;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      char text[96];
+      std::snprintf(text, sizeof text, "%sagent %u %+.3f ms (rtt %.3f ms)", i ? ", " : "", ids[i],
+                    clocks_[i].offset * 1e3, clocks_[i].round_trip * 1e3);
+      offsets += text;
+    }
+    std::fprintf(stderr, "coordinator: clock offsets against this host: %s\n", offsets.c_str());
+    const std::int64_t start_wall_ns = realtime_ns() + (realtime_ ? kRealtimeStartLeadNs : 0);
+    // The virtual clock does not read the start time; an agent that finds it long past knows it
+    // was restarted into a running group.
+    publish_control(wire::RunControl::START, start_wall_ns, "");
+    start_wall_ns_ = start_wall_ns;
+  } catch (const std::runtime_error& e) {  // the transport could not send a probe or START
+    failure_ = std::string("the run was not started: ") + e.what();
+    return;
   }
-  std::fprintf(stderr, "coordinator: clock offsets against this host: %s\n", offsets.c_str());
-  start_wall_ns_ = realtime_ns() + (realtime_ ? kRealtimeStartLeadNs : 0);
-  // The virtual clock does not read the start time; an agent that finds it long past knows it
-  // was restarted into a running group.
-  publish_control(wire::RunControl::START, start_wall_ns_, "");
   // Scripts that act at a scenario time (deploy/netns/lan.sh's link cuts) read this line.
   std::fprintf(stderr, "coordinator: START%s at wall time %.6f s\n", realtime_ ? ": t = 0" : " (virtual clock)",
                static_cast<double>(start_wall_ns_) * 1e-9);
@@ -159,7 +165,12 @@ void Coordinator::collect() {
 
 void Coordinator::stop() {
   status_ = interrupted_ ? "incomplete" : failure_.empty() ? "ok" : "failed";
-  publish_control(wire::RunControl::STOP, 0, status_);
+  try {
+    publish_control(wire::RunControl::STOP, 0, status_);
+  } catch (const std::runtime_error& e) {  // the agents stop on their own after --timeout
+    failure_ += (failure_.empty() ? "" : "; ") + std::string("STOP was not sent: ") + e.what();
+    status_ = "failed";
+  }
 }
 
 int Coordinator::summarize(SteadyClock::time_point wall_start) {
@@ -171,7 +182,8 @@ int Coordinator::summarize(SteadyClock::time_point wall_start) {
   end.clock = options_.clock;
   end.run_id = options_.run_id;
   end.status = status_;
-  end.error = interrupted_ ? "interrupted by a signal" : failure_;
+  // A failed STOP outranks the interruption: it is what the operator must act on.
+  end.error = status_ == "incomplete" ? "interrupted by a signal" : failure_;
   end.start_wall_ns = start_wall_ns_;
   end.probed = probed_;
   if (resumed_) end.resumed_at = telemetry_.aligner().resumed_at();

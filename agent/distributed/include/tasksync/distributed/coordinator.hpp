@@ -49,8 +49,10 @@ class Coordinator {
   Coordinator(const Scenario& scenario, const ProcessOptions& options, transport::Transport& net,
               RunRecorder& recorder, Poll poll, bool progress);
 
-  /// Every phase, then summary.json (also when a phase failed). `wall_start`: when the process
-  /// started (summary.json's wall_seconds). @return exit status: 0 done; 1 failed or interrupted.
+  /// Every phase, then summary.json (also when a phase failed, and when the transport could not
+  /// send a clock probe, START or STOP: the run failed, its error names it). `wall_start`: when
+  /// the process started (summary.json's wall_seconds). @return exit status: 0 done; 1 failed
+  /// or interrupted.
   int run(SteadyClock::time_point wall_start);
 
   const TelemetryIntake& telemetry() const { return telemetry_; }
