@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "runtime/run_helpers.hpp"
+#include "tasksync/distributed/wire.hpp"
 
 namespace tasksync {
 namespace {
@@ -22,7 +23,7 @@ struct Recorded {
 class StepAlignerTest : public ::testing::Test {
  protected:
   // No delays: the agents lead each other by a few steps only.
-  const Scenario s_ = load_scenario(test::scenario_path("paper-sim-sync.yaml"), {"duration=1"});
+  const Scenario s_ = load_scenario(test::scenario_path("paper-sim-sync.yaml"), {"duration=5"});
   std::vector<Recorded> recorded_;
   StepAligner::Record record_ = [this](std::span<const StepTelemetry> agents) {
     Recorded r{agents.front().step, {}};
@@ -67,6 +68,20 @@ TEST_F(StepAlignerTest, RecordsEachStepOnceEveryAgentSentItInStepOrder) {
   EXPECT_TRUE(aligner.gaps()[0].empty());
 }
 
+// Telemetry comes a batch at a time: one agent's whole batch before the others' is no gap, even
+// where the agents' lead (history_capacity) is shorter than a batch.
+TEST_F(StepAlignerTest, AWholeBatchOfOneAgentAheadOfTheOthersIsNoGap) {
+  ASSERT_LT(history_capacity(s_), static_cast<std::size_t>(wire::kStepsPerTelemetryBatch));
+  StepAligner aligner(s_, false, 2s, record_);
+  const Time now{};
+  for (const int id : {1, 2, 3, 4}) {
+    for (long k = 0; k < wire::kStepsPerTelemetryBatch; ++k) aligner.file(step_of(id, k), now);
+  }
+  ASSERT_EQ(recorded_.size(), static_cast<std::size_t>(wire::kStepsPerTelemetryBatch));
+  for (const Recorded& r : recorded_) EXPECT_EQ(r.present, std::vector<bool>(4, true)) << "step " << r.step;
+  for (const auto& gaps : aligner.gaps()) EXPECT_TRUE(gaps.empty());
+}
+
 TEST_F(StepAlignerTest, CountsSecondCopiesAndStepsAlreadyRecorded) {
   StepAligner aligner(s_, false, 2s, record_);
   const Time now{};
@@ -96,6 +111,17 @@ TEST_F(StepAlignerTest, ASilentAgentsStepsAreRecordedWithoutItWhenTheRingIsFull)
   EXPECT_DOUBLE_EQ(aligner.gaps()[2][0].second, s_.dt);
   EXPECT_FALSE(aligner.file(step_of(3, 0), now));
   EXPECT_EQ(aligner.dropped(), 1);
+}
+
+TEST_F(StepAlignerTest, RealTimeGivesUpOnAStepOnceTheNewestIsASecondAhead) {
+  StepAligner aligner(s_, true, 2s, record_);
+  const Time now{};
+  const long second = 1000;  // steps of 1 ms
+  for (long k = 0; k < second; ++k) file_all(aligner, k, now, 2);
+  EXPECT_TRUE(recorded_.empty());
+  file_all(aligner, second, now, 2);
+  ASSERT_EQ(recorded_.size(), 1u);
+  EXPECT_EQ(recorded_[0].present, (std::vector<bool>{true, false, true, true}));
 }
 
 TEST_F(StepAlignerTest, RealTimeRecordsWithoutAnAgentSilentForTheQuietTimeOnceTheOthersFinished) {

@@ -9,12 +9,17 @@
 namespace tasksync {
 
 StepAligner::StepAligner(const Scenario& scenario, bool realtime, SteadyClock::duration lost_after, Record record)
-    : s_(scenario), record_(std::move(record)), n_(scenario.agents.size()), capacity_(history_capacity(scenario)),
+    : s_(scenario), record_(std::move(record)), n_(scenario.agents.size()),
+      // The agents' lead over each other (history_capacity), a telemetry batch either side (an
+      // agent's steps arrive a batch at a time), and at least a second. Without delays the lead
+      // is 12 steps: one agent's batch ahead of the others' made gaps of 8 steps in every 20.
+      capacity_(std::max<std::size_t>(history_capacity(scenario) + 2 * wire::kStepsPerTelemetryBatch,
+                                      static_cast<std::size_t>(std::lround(1.0 / scenario.dt)) + 1)),
       slots_(capacity_ * n_), has_(capacity_ * n_, false), filled_(capacity_, 0), last_heard_(n_),
       finished_(n_, false), gaps_(n_), realtime_(realtime), lost_after_(lost_after),
-      // The ring bounds the lead under either clock; real time gives up on a step after a second.
-      lag_(realtime ? std::min<long>(static_cast<long>(capacity_) - 1, std::lround(1.0 / scenario.dt))
-                    : static_cast<long>(capacity_)) {}
+      // Real time gives up on a step after a second (the ring holds more), the virtual clock
+      // when the ring is full.
+      lag_(realtime ? std::lround(1.0 / scenario.dt) : static_cast<long>(capacity_)) {}
 
 bool StepAligner::file(const StepTelemetry& step, SteadyClock::time_point now) {
   const int agent = wire::agent_index(s_, step.agent);
