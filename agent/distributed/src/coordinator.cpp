@@ -154,13 +154,18 @@ void Coordinator::collect() {
     }
   }
   if (progress_) std::fprintf(stderr, "\r%70s\r", "");
-  if (!failure_.empty()) return;
+  if (failure_.empty()) failure_ = describe_lost(lost);
+}
+
+std::string Coordinator::describe_lost(const std::vector<int>& lost) const {
+  std::string out;
   for (const int a : lost) {
-    const auto& gaps = steps.gaps()[a];
-    failure_ += (failure_.empty() ? "" : "; ") + std::string("agent ") + std::to_string(s_.agents[a].id) +
-                " sent no final report" +
-                (gaps.empty() ? "" : " (its telemetry stopped at t = " + std::to_string(gaps.back().first) + " s)");
+    const auto& gaps = telemetry_.aligner().gaps()[a];
+    out += (out.empty() ? "" : "; ") + std::string("agent ") + std::to_string(s_.agents[a].id) +
+           " sent no final report" +
+           (gaps.empty() ? "" : " (its telemetry stopped at t = " + std::to_string(gaps.back().first) + " s)");
   }
+  return out;
 }
 
 void Coordinator::stop() {

@@ -39,16 +39,15 @@ void TelemetryIntake::file(const StepTelemetry& step, StepAligner::SteadyClock::
   }
 }
 
-bool TelemetryIntake::report(const wire::AgentReport& r, StepAligner::SteadyClock::time_point now) {
+void TelemetryIntake::report(const wire::AgentReport& r, StepAligner::SteadyClock::time_point now) {
   const int index = wire::agent_index(s_, r.agent());
   if (index < 0) {
     ++invalid_;
-    return false;
+    return;
   }
   reports_[index] = r;
   aligner_.finished(index, now);
   if (!r.ok() && failure_.empty()) failure_ = "agent " + std::to_string(r.agent()) + ": " + r.error();
-  return true;
 }
 
 }  // namespace tasksync

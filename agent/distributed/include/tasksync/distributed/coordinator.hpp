@@ -61,6 +61,8 @@ class Coordinator {
   void wait_for_agents();
   void start();
   void collect();
+  /// The failure that agents `lost` (scenario indices) never sent their final report.
+  std::string describe_lost(const std::vector<int>& lost) const;
   void stop();
   int summarize(SteadyClock::time_point wall_start);
   void publish_control(wire::RunControl::Kind kind, std::int64_t start_wall_ns, const std::string& reason);

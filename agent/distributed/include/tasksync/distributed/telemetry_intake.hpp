@@ -27,8 +27,8 @@ class TelemetryIntake final : public transport::Sink {
   void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override;
   /// One decoded step of a known agent, heard at `now`.
   void file(const StepTelemetry& step, StepAligner::SteadyClock::time_point now);
-  /// One agent's final report, heard at `now`. @return false for an unknown agent (counted).
-  bool report(const wire::AgentReport& report, StepAligner::SteadyClock::time_point now);
+  /// One agent's final report, heard at `now`; one of an unknown agent is counted as invalid.
+  void report(const wire::AgentReport& report, StepAligner::SteadyClock::time_point now);
 
   StepAligner& aligner() { return aligner_; }
   const StepAligner& aligner() const { return aligner_; }
