@@ -42,6 +42,12 @@ TEST(Wire, TelemetryRoundTripChecksTheScenario) {
   wrong.set_agent(1);
   wrong.set_step(s.steps() + 1);  // beyond the run
   EXPECT_FALSE(wire::decode_step(wrong, s, graph, back));
+  wrong.set_step(1);
+  wrong.set_status(static_cast<wire::StepStatus>(7));  // no status this build knows
+  EXPECT_FALSE(wire::decode_step(wrong, s, graph, back));
+  wrong.set_status(wire::STEP_SINGULAR);
+  ASSERT_TRUE(wire::decode_step(wrong, s, graph, back));
+  EXPECT_EQ(back.status, StepStatus::kSingular);
   EXPECT_FALSE(wire::parse_telemetry(std::vector<std::uint8_t>{}, receiver));  // neither batch nor report
 }
 

@@ -117,7 +117,9 @@ bool parse_telemetry(std::span<const std::uint8_t> bytes, Codec& codec) {
 bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, const CommunicationGraph& graph,
                  tasksync::StepTelemetry& out) {
   const int index = agent_index(scenario, m.agent());
-  if (index < 0 || m.step() > static_cast<std::uint64_t>(scenario.steps())) return false;
+  if (index < 0 || m.step() > static_cast<std::uint64_t>(scenario.steps()) || !wire::StepStatus_IsValid(m.status())) {
+    return false;
+  }
   const int m_dim = scenario.trajectory.dim();
   const int n = scenario.agents[index].plant.dof();
   const int p = static_cast<int>(scenario.agents[index].theta_hat0.size());
