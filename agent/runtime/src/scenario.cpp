@@ -35,14 +35,21 @@ VecQ joint_vector(const ConfigNode& node, int n) {
   return out;
 }
 
-/// The agent's own controller key if set, else the scenario-wide one.
-std::optional<ConfigNode> controller_key(const std::optional<ConfigNode>& own,
-                                         const std::optional<ConfigNode>& shared, const char* key) {
-  if (own) {
-    if (auto value = own->find(key)) return value;
+/// Where an agent's controller keys come from: its own `controller` block, then the scenario's.
+struct ControllerBlocks {
+  std::optional<ConfigNode> own;
+  std::optional<ConfigNode> shared;
+};
+
+/// The agent's own controller key if set, else the scenario-wide one; one of them must set it.
+ConfigNode required_controller_key(const ConfigNode& agent, const ControllerBlocks& blocks, const char* key) {
+  if (blocks.own) {
+    if (auto value = blocks.own->find(key)) return *value;
   }
-  if (shared) return shared->find(key);
-  return std::nullopt;
+  if (blocks.shared) {
+    if (auto value = blocks.shared->find(key)) return *value;
+  }
+  agent.fail(std::string("missing controller key '") + key + "' (here or in controller)");
 }
 
 Subtask parse_subtask(const ConfigNode& node, int n) {
@@ -132,6 +139,58 @@ PlantSpec parse_plant(const ConfigNode& plant) {
   return spec;
 }
 
+/// Gamma^-1: one number per entry of Theta, or one for the inertial and one for the gravity entries.
+VecP parse_gamma_inv(const ConfigNode& gamma, const Regressor& regressor) {
+  const int p = regressor.parameter_count();
+  if (!gamma.is_map()) return diagonal_gain<VecP>(gamma, p, "one per entry of Theta");
+  gamma.expect_keys({"inertial", "gravity"});
+  const double inertial = gamma["inertial"].positive_number();
+  const double gravity = gamma["gravity"].positive_number();
+  VecP gamma_inv(p);
+  for (int k = 0; k < p; ++k) {
+    gamma_inv[k] = regressor.parameter_kind(k) == ParameterKind::kInertial ? inertial : gravity;
+  }
+  return gamma_inv;
+}
+
+/// Kt, Lambda, KJ and Gamma^-1; the sub-task is read apart, after Theta_hat(0).
+ControllerGains parse_gains(const ConfigNode& agent, const ControllerBlocks& blocks, const ArmModel& model,
+                            const Regressor& regressor) {
+  const int n = model.dof(), task_dim = model.task_dim();
+  ControllerGains gains;
+  gains.kt = diagonal_gain<VecQ>(required_controller_key(agent, blocks, "Kt"), n, "one per joint");
+  gains.lambda = diagonal_gain<VecX>(required_controller_key(agent, blocks, "Lambda"), task_dim, "one per task axis");
+  gains.kj = diagonal_gain<VecX>(required_controller_key(agent, blocks, "KJ"), task_dim, "one per task axis");
+  gains.gamma_inv = parse_gamma_inv(required_controller_key(agent, blocks, "gamma_inv"), regressor);
+  return gains;
+}
+
+/// Theta_hat(0): a list of p numbers, or a scale of the plant's true parameters.
+VecP parse_theta_hat0(const ConfigNode& agent, const ControllerBlocks& blocks, const VecP& theta_true, int p) {
+  // Theta_hat(0) comes whole from the agent's own controller if it sets either form.
+  const bool own_theta = blocks.own && (blocks.own->has("theta_hat0") || blocks.own->has("theta_hat0_scale"));
+  const std::optional<ConfigNode>& theta_source = own_theta ? blocks.own : blocks.shared;
+  const auto theta_list = theta_source ? theta_source->find("theta_hat0") : std::nullopt;
+  const auto theta_scale = theta_source ? theta_source->find("theta_hat0_scale") : std::nullopt;
+  if (theta_list && theta_scale) theta_list->fail("set theta_hat0 or theta_hat0_scale, not both");
+  if (theta_list) {
+    const std::vector<double> values = theta_list->numbers(p, "one per entry of Theta");
+    return Eigen::Map<const Eigen::VectorXd>(values.data(), p);
+  }
+  if (theta_scale) return theta_scale->number() * theta_true;
+  agent.fail("missing controller key 'theta_hat0' or 'theta_hat0_scale'");
+}
+
+/// q0 and qdot0, with q0 inside the joint ranges.
+void parse_initial_state(const ConfigNode& node, const ArmModel& model, AgentSpec& agent) {
+  const int n = model.dof();
+  agent.q0 = joint_vector(node["q0"], n);
+  agent.qdot0 = node.has("qdot0") ? joint_vector(node["qdot0"], n) : VecQ::Zero(n);
+  if (!model.joint_limits().contains(agent.q0)) {
+    node["q0"].fail("expected joint angles inside the " + agent.plant.type_name() + "'s joint ranges");
+  }
+}
+
 AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& shared_controller) {
   node.expect_keys({"id", "plant", "q0", "qdot0", "subtask", "controller"});
   AgentSpec agent;
@@ -141,56 +200,14 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
   agent.plant = parse_plant(node["plant"]);
   const std::unique_ptr<ArmModel> model = make_model(agent.plant);
   const std::unique_ptr<Regressor> regressor = make_regressor(agent.plant);
-  const int n = model->dof(), p = regressor->parameter_count(), task_dim = model->task_dim();
+  const int n = model->dof(), task_dim = model->task_dim();
   if (n < task_dim) node["plant"]["links"].fail("expected at least as many joints as task dimensions");
+  parse_initial_state(node, *model, agent);
 
-  agent.q0 = joint_vector(node["q0"], n);
-  agent.qdot0 = node.has("qdot0") ? joint_vector(node["qdot0"], n) : VecQ::Zero(n);
-  if (!model->joint_limits().contains(agent.q0)) {
-    node["q0"].fail("expected joint angles inside the " + agent.plant.type_name() + "'s joint ranges");
-  }
-
-  const std::optional<ConfigNode> own = node.find("controller");
-  if (own) own->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
-  auto required = [&](const char* key) {
-    auto value = controller_key(own, shared_controller, key);
-    if (!value) node.fail(std::string("missing controller key '") + key + "' (here or in controller)");
-    return *value;
-  };
-  agent.gains.kt = diagonal_gain<VecQ>(required("Kt"), n, "one per joint");
-  agent.gains.lambda = diagonal_gain<VecX>(required("Lambda"), task_dim, "one per task axis");
-  agent.gains.kj = diagonal_gain<VecX>(required("KJ"), task_dim, "one per task axis");
-
-  const ConfigNode gamma = required("gamma_inv");
-  if (gamma.is_map()) {
-    gamma.expect_keys({"inertial", "gravity"});
-    const double inertial = gamma["inertial"].positive_number();
-    const double gravity = gamma["gravity"].positive_number();
-    agent.gains.gamma_inv.resize(p);
-    for (int k = 0; k < p; ++k) {
-      agent.gains.gamma_inv[k] =
-          regressor->parameter_kind(k) == ParameterKind::kInertial ? inertial : gravity;
-    }
-  } else {
-    agent.gains.gamma_inv = diagonal_gain<VecP>(gamma, p, "one per entry of Theta");
-  }
-
-  const VecP theta_true = true_parameters(agent.plant);
-  // Theta_hat(0) comes whole from the agent's own controller if it sets either form.
-  const bool own_theta = own && (own->has("theta_hat0") || own->has("theta_hat0_scale"));
-  const std::optional<ConfigNode> theta_source = own_theta ? own : shared_controller;
-  const auto theta_list = theta_source ? theta_source->find("theta_hat0") : std::nullopt;
-  const auto theta_scale = theta_source ? theta_source->find("theta_hat0_scale") : std::nullopt;
-  if (theta_list && theta_scale) {
-    theta_list->fail("set theta_hat0 or theta_hat0_scale, not both");
-  } else if (theta_list) {
-    const std::vector<double> values = theta_list->numbers(p, "one per entry of Theta");
-    agent.theta_hat0 = Eigen::Map<const Eigen::VectorXd>(values.data(), p);
-  } else if (theta_scale) {
-    agent.theta_hat0 = theta_scale->number() * theta_true;
-  } else {
-    node.fail("missing controller key 'theta_hat0' or 'theta_hat0_scale'");
-  }
+  const ControllerBlocks blocks{node.find("controller"), shared_controller};
+  if (blocks.own) blocks.own->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
+  agent.gains = parse_gains(node, blocks, *model, *regressor);
+  agent.theta_hat0 = parse_theta_hat0(node, blocks, true_parameters(agent.plant), regressor->parameter_count());
 
   agent.gains.subtask = node.has("subtask") ? parse_subtask(node["subtask"], n) : Subtask{};
   if (agent.gains.subtask.kind != Subtask::Kind::kNone && n == task_dim) {
