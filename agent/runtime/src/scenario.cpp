@@ -403,6 +403,136 @@ std::uint64_t link_seed(std::uint64_t scenario_seed, int from_id, int to_id) {
          static_cast<std::uint64_t>(to_id);
 }
 
+std::uint64_t parse_seed(const ConfigNode& seed) {
+  const int value = seed.integer();
+  if (value < 0) seed.fail("expected an integer >= 0");
+  return static_cast<std::uint64_t>(value);
+}
+
+/// Received r_j [m/s] and X_j [m] components beyond +-this are dropped as invalid.
+double parse_wire(const ConfigNode& wire) {
+  wire.expect_keys({"max_abs_value"});
+  const ConfigNode bound = wire["max_abs_value"];
+  const double max_abs_value = bound.positive_number();
+  if (!std::isfinite(max_abs_value)) bound.fail("expected a finite number");
+  return max_abs_value;
+}
+
+/// FailurePolicy's defaults, overridden key by key; the deadline must hold at least one step dt [s].
+FailurePolicy parse_failure(const ConfigNode& failure, double dt) {
+  failure.expect_keys({"deadline", "fade", "drop_after", "readmit_after", "liveliness_lease", "rejoin_tracking_error"});
+  FailurePolicy f;
+  const auto positive = [&](const char* key, double& value) {
+    if (auto v = failure.find(key)) value = v->positive_number();
+  };
+  positive("deadline", f.deadline);
+  positive("fade", f.fade);
+  positive("drop_after", f.drop_after);
+  positive("readmit_after", f.readmit_after);
+  positive("liveliness_lease", f.liveliness_lease);
+  positive("rejoin_tracking_error", f.rejoin_tracking_error);  // [m]
+  if (f.deadline < dt) failure["deadline"].fail("expected at least dt (" + std::to_string(dt) + " s)");
+  if (f.drop_after <= f.deadline) {
+    failure[failure.has("drop_after") ? "drop_after" : "deadline"].fail(
+        "expected drop_after > deadline (" + std::to_string(f.drop_after) + " <= " + std::to_string(f.deadline) + ")");
+  }
+  return f;
+}
+
+/// The DDS Security directory, relative to the scenario file's own.
+std::string parse_security_dir(const ConfigNode& security, const std::string& scenario_file) {
+  security.expect_keys({"dir"});
+  const ConfigNode dir = security["dir"];
+  const std::string path = (std::filesystem::path(scenario_file).parent_path() / dir.text()).string();
+  if (!std::filesystem::is_directory(path)) {
+    dir.fail("expected a directory of DDS Security material (deploy/security/generate.sh), got " + path);
+  }
+  return path;
+}
+
+void check_whole_steps(const ConfigNode& duration, const Scenario& s) {
+  if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
+    duration.fail("expected a whole number of control steps dt");
+  }
+}
+
+/// RK4 steps per control step.
+int parse_substeps(const ConfigNode& integrator) {
+  integrator.expect_keys({"substeps"});
+  const ConfigNode substeps = integrator["substeps"];
+  const int value = substeps.integer();
+  if (value < 1) substeps.fail("expected an integer >= 1");
+  return value;
+}
+
+/// timeseries.csv row spacing [s], at least one control step dt.
+double parse_sample_period(const ConfigNode& output, double dt) {
+  output.expect_keys({"sample_period"});
+  const ConfigNode period = output["sample_period"];
+  const double value = period.positive_number();
+  if (value < dt) period.fail("expected at least dt");
+  return value;
+}
+
+/// Xd(t) = offset + amplitude sin(omega t + phase), per axis; offset sets the axis count.
+SinusoidTrajectory parse_trajectory(const ConfigNode& traj) {
+  traj.expect_keys({"offset", "amplitude", "omega", "phase"});
+  const std::vector<double> offset = traj["offset"].numbers();
+  const int m = static_cast<int>(offset.size());
+  if (m > kMaxTaskDim) traj["offset"].fail("expected at most " + std::to_string(kMaxTaskDim) + " axes");
+  auto axis_vector = [&](const char* key, double fallback) {
+    const std::vector<double> v = traj.has(key) ? traj[key].numbers(m, "one per axis of offset")
+                                                : std::vector<double>(m, fallback);
+    return VecX(Eigen::Map<const Eigen::VectorXd>(v.data(), m));
+  };
+  return {axis_vector("offset", 0.0), axis_vector("amplitude", 0.0), axis_vector("omega", 0.0),
+          axis_vector("phase", 0.0)};
+}
+
+/// Sets s.law and s.ks; returns the d_ji of every link that sets none.
+double parse_sync(const ConfigNode& sync, Scenario& s) {
+  sync.expect_keys({"law", "Ks", "d"});
+  const std::string law = sync["law"].text();
+  if (law == "none") s.law = SyncLaw::kNone;
+  else if (law == "eq17") s.law = SyncLaw::kOutput;
+  else if (law == "eq25") s.law = SyncLaw::kDelayCompensated;
+  else sync["law"].fail("expected none, eq17 or eq25, got '" + law + "'");
+  if (s.law != SyncLaw::kNone || sync.has("Ks")) {
+    s.ks = sync["Ks"].number();
+    if (s.ks < 0.0) sync["Ks"].fail("expected Ks >= 0");
+  }
+  return sync.has("d") ? sync["d"].positive_number() : 1.0;
+}
+
+/// The scenario-wide `controller` block, whose keys every agent's own block may override.
+std::optional<ConfigNode> parse_controller_defaults(const ConfigNode& root) {
+  std::optional<ConfigNode> defaults = root.find("controller");
+  if (defaults) defaults->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
+  return defaults;
+}
+
+/// Fills s.agents in file order; returns each agent id's index in s.agents.
+std::map<int, int> parse_agents(const ConfigNode& agents, const std::optional<ConfigNode>& controller_defaults,
+                                Scenario& s) {
+  check_one_task_space(agents);
+  std::map<int, int> index_of_id;
+  for (const ConfigNode& a : agents.items()) {
+    s.agents.push_back(parse_agent(a, controller_defaults));
+    if (!index_of_id.emplace(s.agents.back().id, static_cast<int>(s.agents.size()) - 1).second) {
+      a["id"].fail("agent id " + std::to_string(s.agents.back().id) + " is used twice");
+    }
+  }
+  if (s.agents.empty()) agents.fail("expected at least one agent");
+  return index_of_id;
+}
+
+void check_graph(const ConfigNode& root, const CommunicationGraph& graph) {
+  if (auto why = graph.balance_violation()) root["links"].fail("the graph is not balanced: " + *why);
+  if (auto why = graph.connectivity_violation()) {
+    root["links"].fail("the graph is not strongly connected: " + *why);
+  }
+}
+
 }  // namespace
 
 std::string to_string(SyncLaw law) {
@@ -436,102 +566,24 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   root.expect_keys({"name", "description", "duration", "dt", "integrator", "trajectory",
                     "controller", "sync", "agents", "links", "output", "seed", "wire", "security", "failure"});
 
+  // Sections are read in a fixed order: a file with several errors always reports the same one.
   Scenario s;
   s.file = file;
   s.name = root["name"].text();
   if (auto d = root.find("description")) s.description = d->text();
   s.duration = root["duration"].positive_number();
   if (auto dt = root.find("dt")) s.dt = dt->positive_number();
-  if (auto seed = root.find("seed")) {
-    const int value = seed->integer();
-    if (value < 0) seed->fail("expected an integer >= 0");
-    s.seed = static_cast<std::uint64_t>(value);
-  }
-  if (auto wire = root.find("wire")) {
-    wire->expect_keys({"max_abs_value"});
-    const ConfigNode bound = (*wire)["max_abs_value"];
-    s.wire_max_abs_value = bound.positive_number();
-    if (!std::isfinite(s.wire_max_abs_value)) bound.fail("expected a finite number");
-  }
-  if (auto failure = root.find("failure")) {
-    failure->expect_keys({"deadline", "fade", "drop_after", "readmit_after", "liveliness_lease", "rejoin_tracking_error"});
-    FailurePolicy& f = s.failure;
-    const auto positive = [&](const char* key, double& value) {
-      if (auto v = failure->find(key)) value = v->positive_number();
-    };
-    positive("deadline", f.deadline);
-    positive("fade", f.fade);
-    positive("drop_after", f.drop_after);
-    positive("readmit_after", f.readmit_after);
-    positive("liveliness_lease", f.liveliness_lease);
-    positive("rejoin_tracking_error", f.rejoin_tracking_error);  // [m]
-    if (f.deadline < s.dt) (*failure)["deadline"].fail("expected at least dt (" + std::to_string(s.dt) + " s)");
-    if (f.drop_after <= f.deadline) {
-      (*failure)[failure->has("drop_after") ? "drop_after" : "deadline"].fail(
-          "expected drop_after > deadline (" + std::to_string(f.drop_after) + " <= " + std::to_string(f.deadline) + ")");
-    }
-  }
-  if (auto security = root.find("security")) {
-    security->expect_keys({"dir"});
-    const ConfigNode dir = (*security)["dir"];
-    s.security_dir = (std::filesystem::path(file).parent_path() / dir.text()).string();
-    if (!std::filesystem::is_directory(s.security_dir)) {
-      dir.fail("expected a directory of DDS Security material (deploy/security/generate.sh), got " + s.security_dir);
-    }
-  }
-  if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
-    root["duration"].fail("expected a whole number of control steps dt");
-  }
-  if (auto integrator = root.find("integrator")) {
-    integrator->expect_keys({"substeps"});
-    s.substeps = (*integrator)["substeps"].integer();
-    if (s.substeps < 1) (*integrator)["substeps"].fail("expected an integer >= 1");
-  }
-  if (auto output = root.find("output")) {
-    output->expect_keys({"sample_period"});
-    s.sample_period = (*output)["sample_period"].positive_number();
-    if (s.sample_period < s.dt) (*output)["sample_period"].fail("expected at least dt");
-  }
-
-  const ConfigNode traj = root["trajectory"];
-  traj.expect_keys({"offset", "amplitude", "omega", "phase"});
-  const std::vector<double> offset = traj["offset"].numbers();
-  const int m = static_cast<int>(offset.size());
-  if (m > kMaxTaskDim) traj["offset"].fail("expected at most " + std::to_string(kMaxTaskDim) + " axes");
-  auto axis_vector = [&](const char* key, double fallback) {
-    const std::vector<double> v = traj.has(key) ? traj[key].numbers(m, "one per axis of offset")
-                                                : std::vector<double>(m, fallback);
-    return VecX(Eigen::Map<const Eigen::VectorXd>(v.data(), m));
-  };
-  s.trajectory = {axis_vector("offset", 0.0), axis_vector("amplitude", 0.0),
-                  axis_vector("omega", 0.0), axis_vector("phase", 0.0)};
-
-  const ConfigNode sync = root["sync"];
-  sync.expect_keys({"law", "Ks", "d"});
-  const std::string law = sync["law"].text();
-  if (law == "none") s.law = SyncLaw::kNone;
-  else if (law == "eq17") s.law = SyncLaw::kOutput;
-  else if (law == "eq25") s.law = SyncLaw::kDelayCompensated;
-  else sync["law"].fail("expected none, eq17 or eq25, got '" + law + "'");
-  if (s.law != SyncLaw::kNone || sync.has("Ks")) {
-    s.ks = sync["Ks"].number();
-    if (s.ks < 0.0) sync["Ks"].fail("expected Ks >= 0");
-  }
-  const double default_d = sync.has("d") ? sync["d"].positive_number() : 1.0;
-
-  const std::optional<ConfigNode> shared_controller = root.find("controller");
-  if (shared_controller) {
-    shared_controller->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
-  }
-  check_one_task_space(root["agents"]);
-  std::map<int, int> index_of_id;
-  for (const ConfigNode& a : root["agents"].items()) {
-    s.agents.push_back(parse_agent(a, shared_controller));
-    if (!index_of_id.emplace(s.agents.back().id, static_cast<int>(s.agents.size()) - 1).second) {
-      a["id"].fail("agent id " + std::to_string(s.agents.back().id) + " is used twice");
-    }
-  }
-  if (s.agents.empty()) root["agents"].fail("expected at least one agent");
+  if (auto seed = root.find("seed")) s.seed = parse_seed(*seed);
+  if (auto wire = root.find("wire")) s.wire_max_abs_value = parse_wire(*wire);
+  if (auto failure = root.find("failure")) s.failure = parse_failure(*failure, s.dt);
+  if (auto security = root.find("security")) s.security_dir = parse_security_dir(*security, file);
+  check_whole_steps(root["duration"], s);
+  if (auto integrator = root.find("integrator")) s.substeps = parse_substeps(*integrator);
+  if (auto output = root.find("output")) s.sample_period = parse_sample_period(*output, s.dt);
+  s.trajectory = parse_trajectory(root["trajectory"]);
+  const double default_d = parse_sync(root["sync"], s);
+  const std::optional<ConfigNode> controller_defaults = parse_controller_defaults(root);
+  const std::map<int, int> index_of_id = parse_agents(root["agents"], controller_defaults, s);
   check_trajectory(s, root);
 
   if (auto links = root.find("links")) {
@@ -594,11 +646,7 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
     }
   }
 
-  const CommunicationGraph graph = s.graph();
-  if (auto why = graph.balance_violation()) root["links"].fail("the graph is not balanced: " + *why);
-  if (auto why = graph.connectivity_violation()) {
-    root["links"].fail("the graph is not strongly connected: " + *why);
-  }
+  check_graph(root, s.graph());
   return s;
 }
 
