@@ -526,6 +526,85 @@ std::map<int, int> parse_agents(const ConfigNode& agents, const std::optional<Co
   return index_of_id;
 }
 
+/// The 0-based index in s.agents of the agent a link entry names by id.
+int agent_index(const ConfigNode& id_node, const std::map<int, int>& index_of_id) {
+  const auto it = index_of_id.find(id_node.integer());
+  if (it == index_of_id.end()) id_node.fail("no agent has id " + id_node.text());
+  return it->second;
+}
+
+/// The directed links an entry names as (from, to) agent indices: both ways for `between`.
+std::vector<std::pair<int, int>> link_directions(const ConfigNode& entry, const std::map<int, int>& index_of_id) {
+  if (!entry.has("between")) {
+    return {{agent_index(entry["from"], index_of_id), agent_index(entry["to"], index_of_id)}};
+  }
+  if (entry.has("from") || entry.has("to")) entry.fail("set between or from/to, not both");
+  const std::vector<ConfigNode> ends = entry["between"].items();
+  if (ends.size() != 2) entry["between"].fail("expected two agent ids");
+  const int a = agent_index(ends[0], index_of_id), b = agent_index(ends[1], index_of_id);
+  return {{a, b}, {b, a}};
+}
+
+/// Delay T(t) and impairments of a link entry; the seed is set per direction.
+netem::LinkModelSpec parse_link_model(const ConfigNode& entry, const std::string& scenario_file) {
+  netem::LinkModelSpec model;
+  if (entry.has("delay")) model.delay = parse_delay(entry["delay"], scenario_file);
+  if (entry.has("jitter")) model.jitter = parse_jitter(entry["jitter"]);
+  if (entry.has("loss")) model.loss = parse_loss(entry["loss"]);
+  if (entry.has("duplicate")) model.duplicate_probability = probability(entry["duplicate"]);
+  if (entry.has("reorder")) {
+    const ConfigNode reorder = entry["reorder"];
+    reorder.expect_keys({"probability", "delay"});
+    model.reorder_probability = probability(reorder["probability"]);
+    model.reorder_delay = reorder["delay"].positive_number();
+  }
+  if (entry.has("faults")) model.faults = parse_faults(entry["faults"]);
+  return model;
+}
+
+/// Appends one directed link of `entry` to s.links, once per (from, to) in `seen`.
+void add_link(const ConfigNode& entry, const LinkSpec& link, std::set<std::pair<int, int>>& seen, Scenario& s) {
+  const std::string name =
+      "link " + std::to_string(s.agents[link.from].id) + "->" + std::to_string(s.agents[link.to].id);
+  if (link.from == link.to) entry.fail(name + " is a self-loop");
+  if (!seen.insert({link.from, link.to}).second) entry.fail(name + " is listed twice");
+  // eq. (22): the theorems need dT/dt < 1; eq. (24): d_ji^2 <= 1 - max dT/dt.
+  const double rate = link.model.delay.rate_bound();
+  if (s.law == SyncLaw::kDelayCompensated && link.d * link.d > 1.0 - rate + 1e-12) {
+    entry.fail(name + ": d = " + std::to_string(link.d) + " violates eq. 24 (d^2 <= 1 - max dT/dt = " +
+               std::to_string(1.0 - rate) + ")");
+  }
+  if (rate >= 1.0) {
+    s.warnings.push_back(name + ": max dT/dt = " + std::to_string(rate) +
+                         " >= 1 violates eq. 22; the paper's guarantees do not hold");
+  }
+  s.links.push_back(link);
+}
+
+/// Fills s.links; a link without its own d takes sync.d (`default_d`).
+void parse_links(const ConfigNode& links, const std::map<int, int>& index_of_id, double default_d, Scenario& s) {
+  std::set<std::pair<int, int>> seen;
+  for (const ConfigNode& l : links.items()) {
+    l.expect_keys({"between", "from", "to", "delay", "jitter", "loss", "duplicate", "reorder", "faults",
+                   "seed", "buffer", "d"});
+    const std::vector<std::pair<int, int>> directions = link_directions(l, index_of_id);
+    LinkSpec link;
+    link.model = parse_link_model(l, s.file);
+    std::optional<std::uint64_t> own_seed;
+    if (l.has("seed")) own_seed = static_cast<std::uint64_t>(l["seed"].integer());
+    if (l.has("buffer")) link.buffer = parse_buffer(l["buffer"]);
+    else if (link.model.impaired()) link.buffer = netem::JitterBufferOptions{};  // what arrives is what plays
+    link.d = l.has("d") ? l["d"].positive_number() : default_d;
+    for (const auto& [from, to] : directions) {
+      link.from = from;
+      link.to = to;
+      link.model.seed = own_seed ? *own_seed + static_cast<std::uint64_t>(from)
+                                 : link_seed(s.seed, s.agents[from].id, s.agents[to].id);
+      add_link(l, link, seen, s);
+    }
+  }
+}
+
 void check_graph(const ConfigNode& root, const CommunicationGraph& graph) {
   if (auto why = graph.balance_violation()) root["links"].fail("the graph is not balanced: " + *why);
   if (auto why = graph.connectivity_violation()) {
@@ -586,66 +665,7 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   const std::map<int, int> index_of_id = parse_agents(root["agents"], controller_defaults, s);
   check_trajectory(s, root);
 
-  if (auto links = root.find("links")) {
-    std::set<std::pair<int, int>> seen;
-    for (const ConfigNode& l : links->items()) {
-      l.expect_keys({"between", "from", "to", "delay", "jitter", "loss", "duplicate", "reorder", "faults",
-                     "seed", "buffer", "d"});
-      auto agent_index = [&](const ConfigNode& id_node) {
-        const auto it = index_of_id.find(id_node.integer());
-        if (it == index_of_id.end()) id_node.fail("no agent has id " + id_node.text());
-        return it->second;
-      };
-      std::vector<std::pair<int, int>> directions;
-      if (l.has("between")) {
-        if (l.has("from") || l.has("to")) l.fail("set between or from/to, not both");
-        const std::vector<ConfigNode> ends = l["between"].items();
-        if (ends.size() != 2) l["between"].fail("expected two agent ids");
-        const int a = agent_index(ends[0]), b = agent_index(ends[1]);
-        directions = {{a, b}, {b, a}};
-      } else {
-        directions = {{agent_index(l["from"]), agent_index(l["to"])}};
-      }
-      netem::LinkModelSpec model;
-      if (l.has("delay")) model.delay = parse_delay(l["delay"], file);
-      if (l.has("jitter")) model.jitter = parse_jitter(l["jitter"]);
-      if (l.has("loss")) model.loss = parse_loss(l["loss"]);
-      if (l.has("duplicate")) model.duplicate_probability = probability(l["duplicate"]);
-      if (l.has("reorder")) {
-        const ConfigNode reorder = l["reorder"];
-        reorder.expect_keys({"probability", "delay"});
-        model.reorder_probability = probability(reorder["probability"]);
-        model.reorder_delay = reorder["delay"].positive_number();
-      }
-      if (l.has("faults")) model.faults = parse_faults(l["faults"]);
-      const bool has_seed = l.has("seed");
-      const std::uint64_t own_seed = has_seed ? static_cast<std::uint64_t>(l["seed"].integer()) : 0;
-      std::optional<netem::JitterBufferOptions> buffer;
-      if (l.has("buffer")) buffer = parse_buffer(l["buffer"]);
-      else if (model.impaired()) buffer = netem::JitterBufferOptions{};  // what arrives is what plays
-      const double d = l.has("d") ? l["d"].positive_number() : default_d;
-      for (const auto& [from, to] : directions) {
-        const std::string name = "link " + std::to_string(s.agents[from].id) + "->" +
-                                 std::to_string(s.agents[to].id);
-        if (from == to) l.fail(name + " is a self-loop");
-        if (!seen.insert({from, to}).second) l.fail(name + " is listed twice");
-        // eq. (22): the theorems need dT/dt < 1; eq. (24): d_ji^2 <= 1 - max dT/dt.
-        const double rate = model.delay.rate_bound();
-        if (s.law == SyncLaw::kDelayCompensated && d * d > 1.0 - rate + 1e-12) {
-          l.fail(name + ": d = " + std::to_string(d) + " violates eq. 24 (d^2 <= 1 - max dT/dt = " +
-                 std::to_string(1.0 - rate) + ")");
-        }
-        if (rate >= 1.0) {
-          s.warnings.push_back(name + ": max dT/dt = " + std::to_string(rate) +
-                               " >= 1 violates eq. 22; the paper's guarantees do not hold");
-        }
-        model.seed = has_seed ? own_seed + static_cast<std::uint64_t>(from)
-                              : link_seed(s.seed, s.agents[from].id, s.agents[to].id);
-        s.links.push_back({from, to, model, buffer, d});
-      }
-    }
-  }
-
+  if (auto links = root.find("links")) parse_links(*links, index_of_id, default_d, s);
   check_graph(root, s.graph());
   return s;
 }
