@@ -41,6 +41,11 @@ struct ControllerBlocks {
   std::optional<ConfigNode> shared;
 };
 
+/// The keys a `controller` block may set, the scenario-wide one or an agent's own.
+void expect_controller_keys(const ConfigNode& controller) {
+  controller.expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
+}
+
 /// The agent's own controller key if set, else the scenario-wide one; one of them must set it.
 ConfigNode required_controller_key(const ConfigNode& agent, const ControllerBlocks& blocks, const char* key) {
   if (blocks.own) {
@@ -153,15 +158,16 @@ VecP parse_gamma_inv(const ConfigNode& gamma, const Regressor& regressor) {
   return gamma_inv;
 }
 
-/// Kt, Lambda, KJ and Gamma^-1; the sub-task is read apart, after Theta_hat(0).
+/// K_t (size n), Lambda and K_J (size m) and Gamma^-1 (size p); the caller adds the sub-task.
 ControllerGains parse_gains(const ConfigNode& agent, const ControllerBlocks& blocks, const ArmModel& model,
                             const Regressor& regressor) {
   const int n = model.dof(), task_dim = model.task_dim();
+  const auto key = [&](const char* name) { return required_controller_key(agent, blocks, name); };
   ControllerGains gains;
-  gains.kt = diagonal_gain<VecQ>(required_controller_key(agent, blocks, "Kt"), n, "one per joint");
-  gains.lambda = diagonal_gain<VecX>(required_controller_key(agent, blocks, "Lambda"), task_dim, "one per task axis");
-  gains.kj = diagonal_gain<VecX>(required_controller_key(agent, blocks, "KJ"), task_dim, "one per task axis");
-  gains.gamma_inv = parse_gamma_inv(required_controller_key(agent, blocks, "gamma_inv"), regressor);
+  gains.kt = diagonal_gain<VecQ>(key("Kt"), n, "one per joint");
+  gains.lambda = diagonal_gain<VecX>(key("Lambda"), task_dim, "one per task axis");
+  gains.kj = diagonal_gain<VecX>(key("KJ"), task_dim, "one per task axis");
+  gains.gamma_inv = parse_gamma_inv(key("gamma_inv"), regressor);
   return gains;
 }
 
@@ -205,7 +211,7 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
   parse_initial_state(node, *model, agent);
 
   const ControllerBlocks blocks{node.find("controller"), shared_controller};
-  if (blocks.own) blocks.own->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
+  if (blocks.own) expect_controller_keys(*blocks.own);
   agent.gains = parse_gains(node, blocks, *model, *regressor);
   agent.theta_hat0 = parse_theta_hat0(node, blocks, true_parameters(agent.plant), regressor->parameter_count());
 
@@ -507,7 +513,7 @@ double parse_sync(const ConfigNode& sync, Scenario& s) {
 /// The scenario-wide `controller` block, whose keys every agent's own block may override.
 std::optional<ConfigNode> parse_controller_defaults(const ConfigNode& root) {
   std::optional<ConfigNode> defaults = root.find("controller");
-  if (defaults) defaults->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
+  if (defaults) expect_controller_keys(*defaults);
   return defaults;
 }
 
