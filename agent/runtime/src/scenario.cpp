@@ -35,14 +35,26 @@ VecQ joint_vector(const ConfigNode& node, int n) {
   return out;
 }
 
-/// The agent's own controller key if set, else the scenario-wide one.
-std::optional<ConfigNode> controller_key(const std::optional<ConfigNode>& own,
-                                         const std::optional<ConfigNode>& shared, const char* key) {
-  if (own) {
-    if (auto value = own->find(key)) return value;
+/// Where an agent's controller keys come from: its own `controller` block, then the scenario's.
+struct ControllerBlocks {
+  std::optional<ConfigNode> own;
+  std::optional<ConfigNode> shared;
+};
+
+/// The keys a `controller` block may set, the scenario-wide one or an agent's own.
+void expect_controller_keys(const ConfigNode& controller) {
+  controller.expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
+}
+
+/// The agent's own controller key if set, else the scenario-wide one; one of them must set it.
+ConfigNode required_controller_key(const ConfigNode& agent, const ControllerBlocks& blocks, const char* key) {
+  if (blocks.own) {
+    if (auto value = blocks.own->find(key)) return *value;
   }
-  if (shared) return shared->find(key);
-  return std::nullopt;
+  if (blocks.shared) {
+    if (auto value = blocks.shared->find(key)) return *value;
+  }
+  agent.fail(std::string("missing controller key '") + key + "' (here or in controller)");
 }
 
 Subtask parse_subtask(const ConfigNode& node, int n) {
@@ -132,6 +144,59 @@ PlantSpec parse_plant(const ConfigNode& plant) {
   return spec;
 }
 
+/// Gamma^-1: one number per entry of Theta, or one for the inertial and one for the gravity entries.
+VecP parse_gamma_inv(const ConfigNode& gamma, const Regressor& regressor) {
+  const int p = regressor.parameter_count();
+  if (!gamma.is_map()) return diagonal_gain<VecP>(gamma, p, "one per entry of Theta");
+  gamma.expect_keys({"inertial", "gravity"});
+  const double inertial = gamma["inertial"].positive_number();
+  const double gravity = gamma["gravity"].positive_number();
+  VecP gamma_inv(p);
+  for (int k = 0; k < p; ++k) {
+    gamma_inv[k] = regressor.parameter_kind(k) == ParameterKind::kInertial ? inertial : gravity;
+  }
+  return gamma_inv;
+}
+
+/// K_t (size n), Lambda and K_J (size m) and Gamma^-1 (size p); the caller adds the sub-task.
+ControllerGains parse_gains(const ConfigNode& agent, const ControllerBlocks& blocks, const ArmModel& model,
+                            const Regressor& regressor) {
+  const int n = model.dof(), task_dim = model.task_dim();
+  const auto key = [&](const char* name) { return required_controller_key(agent, blocks, name); };
+  ControllerGains gains;
+  gains.kt = diagonal_gain<VecQ>(key("Kt"), n, "one per joint");
+  gains.lambda = diagonal_gain<VecX>(key("Lambda"), task_dim, "one per task axis");
+  gains.kj = diagonal_gain<VecX>(key("KJ"), task_dim, "one per task axis");
+  gains.gamma_inv = parse_gamma_inv(key("gamma_inv"), regressor);
+  return gains;
+}
+
+/// Theta_hat(0): a list of p numbers, or a scale of the plant's true parameters.
+VecP parse_theta_hat0(const ConfigNode& agent, const ControllerBlocks& blocks, const VecP& theta_true, int p) {
+  // Theta_hat(0) comes whole from the agent's own controller if it sets either form.
+  const bool own_theta = blocks.own && (blocks.own->has("theta_hat0") || blocks.own->has("theta_hat0_scale"));
+  const std::optional<ConfigNode>& theta_source = own_theta ? blocks.own : blocks.shared;
+  const auto theta_list = theta_source ? theta_source->find("theta_hat0") : std::nullopt;
+  const auto theta_scale = theta_source ? theta_source->find("theta_hat0_scale") : std::nullopt;
+  if (theta_list && theta_scale) theta_list->fail("set theta_hat0 or theta_hat0_scale, not both");
+  if (theta_list) {
+    const std::vector<double> values = theta_list->numbers(p, "one per entry of Theta");
+    return Eigen::Map<const Eigen::VectorXd>(values.data(), p);
+  }
+  if (theta_scale) return theta_scale->number() * theta_true;
+  agent.fail("missing controller key 'theta_hat0' or 'theta_hat0_scale'");
+}
+
+/// q0 and qdot0, with q0 inside the joint ranges.
+void parse_initial_state(const ConfigNode& node, const ArmModel& model, AgentSpec& agent) {
+  const int n = model.dof();
+  agent.q0 = joint_vector(node["q0"], n);
+  agent.qdot0 = node.has("qdot0") ? joint_vector(node["qdot0"], n) : VecQ::Zero(n);
+  if (!model.joint_limits().contains(agent.q0)) {
+    node["q0"].fail("expected joint angles inside the " + agent.plant.type_name() + "'s joint ranges");
+  }
+}
+
 AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& shared_controller) {
   node.expect_keys({"id", "plant", "q0", "qdot0", "subtask", "controller"});
   AgentSpec agent;
@@ -141,56 +206,14 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
   agent.plant = parse_plant(node["plant"]);
   const std::unique_ptr<ArmModel> model = make_model(agent.plant);
   const std::unique_ptr<Regressor> regressor = make_regressor(agent.plant);
-  const int n = model->dof(), p = regressor->parameter_count(), task_dim = model->task_dim();
+  const int n = model->dof(), task_dim = model->task_dim();
   if (n < task_dim) node["plant"]["links"].fail("expected at least as many joints as task dimensions");
+  parse_initial_state(node, *model, agent);
 
-  agent.q0 = joint_vector(node["q0"], n);
-  agent.qdot0 = node.has("qdot0") ? joint_vector(node["qdot0"], n) : VecQ::Zero(n);
-  if (!model->joint_limits().contains(agent.q0)) {
-    node["q0"].fail("expected joint angles inside the " + agent.plant.type_name() + "'s joint ranges");
-  }
-
-  const std::optional<ConfigNode> own = node.find("controller");
-  if (own) own->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
-  auto required = [&](const char* key) {
-    auto value = controller_key(own, shared_controller, key);
-    if (!value) node.fail(std::string("missing controller key '") + key + "' (here or in controller)");
-    return *value;
-  };
-  agent.gains.kt = diagonal_gain<VecQ>(required("Kt"), n, "one per joint");
-  agent.gains.lambda = diagonal_gain<VecX>(required("Lambda"), task_dim, "one per task axis");
-  agent.gains.kj = diagonal_gain<VecX>(required("KJ"), task_dim, "one per task axis");
-
-  const ConfigNode gamma = required("gamma_inv");
-  if (gamma.is_map()) {
-    gamma.expect_keys({"inertial", "gravity"});
-    const double inertial = gamma["inertial"].positive_number();
-    const double gravity = gamma["gravity"].positive_number();
-    agent.gains.gamma_inv.resize(p);
-    for (int k = 0; k < p; ++k) {
-      agent.gains.gamma_inv[k] =
-          regressor->parameter_kind(k) == ParameterKind::kInertial ? inertial : gravity;
-    }
-  } else {
-    agent.gains.gamma_inv = diagonal_gain<VecP>(gamma, p, "one per entry of Theta");
-  }
-
-  const VecP theta_true = true_parameters(agent.plant);
-  // Theta_hat(0) comes whole from the agent's own controller if it sets either form.
-  const bool own_theta = own && (own->has("theta_hat0") || own->has("theta_hat0_scale"));
-  const std::optional<ConfigNode> theta_source = own_theta ? own : shared_controller;
-  const auto theta_list = theta_source ? theta_source->find("theta_hat0") : std::nullopt;
-  const auto theta_scale = theta_source ? theta_source->find("theta_hat0_scale") : std::nullopt;
-  if (theta_list && theta_scale) {
-    theta_list->fail("set theta_hat0 or theta_hat0_scale, not both");
-  } else if (theta_list) {
-    const std::vector<double> values = theta_list->numbers(p, "one per entry of Theta");
-    agent.theta_hat0 = Eigen::Map<const Eigen::VectorXd>(values.data(), p);
-  } else if (theta_scale) {
-    agent.theta_hat0 = theta_scale->number() * theta_true;
-  } else {
-    node.fail("missing controller key 'theta_hat0' or 'theta_hat0_scale'");
-  }
+  const ControllerBlocks blocks{node.find("controller"), shared_controller};
+  if (blocks.own) expect_controller_keys(*blocks.own);
+  agent.gains = parse_gains(node, blocks, *model, *regressor);
+  agent.theta_hat0 = parse_theta_hat0(node, blocks, true_parameters(agent.plant), regressor->parameter_count());
 
   agent.gains.subtask = node.has("subtask") ? parse_subtask(node["subtask"], n) : Subtask{};
   if (agent.gains.subtask.kind != Subtask::Kind::kNone && n == task_dim) {
@@ -386,6 +409,215 @@ std::uint64_t link_seed(std::uint64_t scenario_seed, int from_id, int to_id) {
          static_cast<std::uint64_t>(to_id);
 }
 
+std::uint64_t parse_seed(const ConfigNode& seed) {
+  const int value = seed.integer();
+  if (value < 0) seed.fail("expected an integer >= 0");
+  return static_cast<std::uint64_t>(value);
+}
+
+/// Received r_j [m/s] and X_j [m] components beyond +-this are dropped as invalid.
+double parse_wire(const ConfigNode& wire) {
+  wire.expect_keys({"max_abs_value"});
+  const ConfigNode bound = wire["max_abs_value"];
+  const double max_abs_value = bound.positive_number();
+  if (!std::isfinite(max_abs_value)) bound.fail("expected a finite number");
+  return max_abs_value;
+}
+
+/// FailurePolicy's defaults, overridden key by key; the deadline must hold at least one step dt [s].
+FailurePolicy parse_failure(const ConfigNode& failure, double dt) {
+  failure.expect_keys({"deadline", "fade", "drop_after", "readmit_after", "liveliness_lease", "rejoin_tracking_error"});
+  FailurePolicy f;
+  const auto positive = [&](const char* key, double& value) {
+    if (auto v = failure.find(key)) value = v->positive_number();
+  };
+  positive("deadline", f.deadline);
+  positive("fade", f.fade);
+  positive("drop_after", f.drop_after);
+  positive("readmit_after", f.readmit_after);
+  positive("liveliness_lease", f.liveliness_lease);
+  positive("rejoin_tracking_error", f.rejoin_tracking_error);  // [m]
+  if (f.deadline < dt) failure["deadline"].fail("expected at least dt (" + std::to_string(dt) + " s)");
+  if (f.drop_after <= f.deadline) {
+    failure[failure.has("drop_after") ? "drop_after" : "deadline"].fail(
+        "expected drop_after > deadline (" + std::to_string(f.drop_after) + " <= " + std::to_string(f.deadline) + ")");
+  }
+  return f;
+}
+
+/// The DDS Security directory, relative to the scenario file's own.
+std::string parse_security_dir(const ConfigNode& security, const std::string& scenario_file) {
+  security.expect_keys({"dir"});
+  const ConfigNode dir = security["dir"];
+  const std::string path = (std::filesystem::path(scenario_file).parent_path() / dir.text()).string();
+  if (!std::filesystem::is_directory(path)) {
+    dir.fail("expected a directory of DDS Security material (deploy/security/generate.sh), got " + path);
+  }
+  return path;
+}
+
+void check_whole_steps(const ConfigNode& duration, const Scenario& s) {
+  if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
+    duration.fail("expected a whole number of control steps dt");
+  }
+}
+
+/// RK4 steps per control step.
+int parse_substeps(const ConfigNode& integrator) {
+  integrator.expect_keys({"substeps"});
+  const ConfigNode substeps = integrator["substeps"];
+  const int value = substeps.integer();
+  if (value < 1) substeps.fail("expected an integer >= 1");
+  return value;
+}
+
+/// timeseries.csv row spacing [s], at least one control step dt.
+double parse_sample_period(const ConfigNode& output, double dt) {
+  output.expect_keys({"sample_period"});
+  const ConfigNode period = output["sample_period"];
+  const double value = period.positive_number();
+  if (value < dt) period.fail("expected at least dt");
+  return value;
+}
+
+/// Xd(t) = offset + amplitude sin(omega t + phase), per axis; offset sets the axis count.
+SinusoidTrajectory parse_trajectory(const ConfigNode& traj) {
+  traj.expect_keys({"offset", "amplitude", "omega", "phase"});
+  const std::vector<double> offset = traj["offset"].numbers();
+  const int m = static_cast<int>(offset.size());
+  if (m > kMaxTaskDim) traj["offset"].fail("expected at most " + std::to_string(kMaxTaskDim) + " axes");
+  auto axis_vector = [&](const char* key, double fallback) {
+    const std::vector<double> v = traj.has(key) ? traj[key].numbers(m, "one per axis of offset")
+                                                : std::vector<double>(m, fallback);
+    return VecX(Eigen::Map<const Eigen::VectorXd>(v.data(), m));
+  };
+  return {axis_vector("offset", 0.0), axis_vector("amplitude", 0.0), axis_vector("omega", 0.0),
+          axis_vector("phase", 0.0)};
+}
+
+/// Sets s.law and s.ks; returns the d_ji of every link that sets none.
+double parse_sync(const ConfigNode& sync, Scenario& s) {
+  sync.expect_keys({"law", "Ks", "d"});
+  const std::string law = sync["law"].text();
+  if (law == "none") s.law = SyncLaw::kNone;
+  else if (law == "eq17") s.law = SyncLaw::kOutput;
+  else if (law == "eq25") s.law = SyncLaw::kDelayCompensated;
+  else sync["law"].fail("expected none, eq17 or eq25, got '" + law + "'");
+  if (s.law != SyncLaw::kNone || sync.has("Ks")) {
+    s.ks = sync["Ks"].number();
+    if (s.ks < 0.0) sync["Ks"].fail("expected Ks >= 0");
+  }
+  return sync.has("d") ? sync["d"].positive_number() : 1.0;
+}
+
+/// The scenario-wide `controller` block, whose keys every agent's own block may override.
+std::optional<ConfigNode> parse_controller_defaults(const ConfigNode& root) {
+  std::optional<ConfigNode> defaults = root.find("controller");
+  if (defaults) expect_controller_keys(*defaults);
+  return defaults;
+}
+
+/// Fills s.agents in file order; returns each agent id's index in s.agents.
+std::map<int, int> parse_agents(const ConfigNode& agents, const std::optional<ConfigNode>& controller_defaults,
+                                Scenario& s) {
+  check_one_task_space(agents);
+  std::map<int, int> index_of_id;
+  for (const ConfigNode& a : agents.items()) {
+    s.agents.push_back(parse_agent(a, controller_defaults));
+    if (!index_of_id.emplace(s.agents.back().id, static_cast<int>(s.agents.size()) - 1).second) {
+      a["id"].fail("agent id " + std::to_string(s.agents.back().id) + " is used twice");
+    }
+  }
+  if (s.agents.empty()) agents.fail("expected at least one agent");
+  return index_of_id;
+}
+
+/// The 0-based index in s.agents of the agent a link entry names by id.
+int agent_index(const ConfigNode& id_node, const std::map<int, int>& index_of_id) {
+  const auto it = index_of_id.find(id_node.integer());
+  if (it == index_of_id.end()) id_node.fail("no agent has id " + id_node.text());
+  return it->second;
+}
+
+/// The directed links an entry names as (from, to) agent indices: both ways for `between`.
+std::vector<std::pair<int, int>> link_directions(const ConfigNode& entry, const std::map<int, int>& index_of_id) {
+  if (!entry.has("between")) {
+    return {{agent_index(entry["from"], index_of_id), agent_index(entry["to"], index_of_id)}};
+  }
+  if (entry.has("from") || entry.has("to")) entry.fail("set between or from/to, not both");
+  const std::vector<ConfigNode> ends = entry["between"].items();
+  if (ends.size() != 2) entry["between"].fail("expected two agent ids");
+  const int a = agent_index(ends[0], index_of_id), b = agent_index(ends[1], index_of_id);
+  return {{a, b}, {b, a}};
+}
+
+/// Delay T(t) and impairments of a link entry; the seed is set per direction.
+netem::LinkModelSpec parse_link_model(const ConfigNode& entry, const std::string& scenario_file) {
+  netem::LinkModelSpec model;
+  if (entry.has("delay")) model.delay = parse_delay(entry["delay"], scenario_file);
+  if (entry.has("jitter")) model.jitter = parse_jitter(entry["jitter"]);
+  if (entry.has("loss")) model.loss = parse_loss(entry["loss"]);
+  if (entry.has("duplicate")) model.duplicate_probability = probability(entry["duplicate"]);
+  if (entry.has("reorder")) {
+    const ConfigNode reorder = entry["reorder"];
+    reorder.expect_keys({"probability", "delay"});
+    model.reorder_probability = probability(reorder["probability"]);
+    model.reorder_delay = reorder["delay"].positive_number();
+  }
+  if (entry.has("faults")) model.faults = parse_faults(entry["faults"]);
+  return model;
+}
+
+/// Appends one directed link of `entry` to s.links, once per (from, to) in `seen`.
+void add_link(const ConfigNode& entry, const LinkSpec& link, std::set<std::pair<int, int>>& seen, Scenario& s) {
+  const std::string name =
+      "link " + std::to_string(s.agents[link.from].id) + "->" + std::to_string(s.agents[link.to].id);
+  if (link.from == link.to) entry.fail(name + " is a self-loop");
+  if (!seen.insert({link.from, link.to}).second) entry.fail(name + " is listed twice");
+  // eq. (22): the theorems need dT/dt < 1; eq. (24): d_ji^2 <= 1 - max dT/dt.
+  const double rate = link.model.delay.rate_bound();
+  if (s.law == SyncLaw::kDelayCompensated && link.d * link.d > 1.0 - rate + 1e-12) {
+    entry.fail(name + ": d = " + std::to_string(link.d) + " violates eq. 24 (d^2 <= 1 - max dT/dt = " +
+               std::to_string(1.0 - rate) + ")");
+  }
+  if (rate >= 1.0) {
+    s.warnings.push_back(name + ": max dT/dt = " + std::to_string(rate) +
+                         " >= 1 violates eq. 22; the paper's guarantees do not hold");
+  }
+  s.links.push_back(link);
+}
+
+/// Fills s.links; a link without its own d takes sync.d (`default_d`).
+void parse_links(const ConfigNode& links, const std::map<int, int>& index_of_id, double default_d, Scenario& s) {
+  std::set<std::pair<int, int>> seen;
+  for (const ConfigNode& l : links.items()) {
+    l.expect_keys({"between", "from", "to", "delay", "jitter", "loss", "duplicate", "reorder", "faults",
+                   "seed", "buffer", "d"});
+    const std::vector<std::pair<int, int>> directions = link_directions(l, index_of_id);
+    LinkSpec link;
+    link.model = parse_link_model(l, s.file);
+    std::optional<std::uint64_t> own_seed;
+    if (l.has("seed")) own_seed = static_cast<std::uint64_t>(l["seed"].integer());
+    if (l.has("buffer")) link.buffer = parse_buffer(l["buffer"]);
+    else if (link.model.impaired()) link.buffer = netem::JitterBufferOptions{};  // what arrives is what plays
+    link.d = l.has("d") ? l["d"].positive_number() : default_d;
+    for (const auto& [from, to] : directions) {
+      link.from = from;
+      link.to = to;
+      link.model.seed = own_seed ? *own_seed + static_cast<std::uint64_t>(from)
+                                 : link_seed(s.seed, s.agents[from].id, s.agents[to].id);
+      add_link(l, link, seen, s);
+    }
+  }
+}
+
+void check_graph(const ConfigNode& root, const CommunicationGraph& graph) {
+  if (auto why = graph.balance_violation()) root["links"].fail("the graph is not balanced: " + *why);
+  if (auto why = graph.connectivity_violation()) {
+    root["links"].fail("the graph is not strongly connected: " + *why);
+  }
+}
+
 }  // namespace
 
 std::string to_string(SyncLaw law) {
@@ -419,169 +651,28 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   root.expect_keys({"name", "description", "duration", "dt", "integrator", "trajectory",
                     "controller", "sync", "agents", "links", "output", "seed", "wire", "security", "failure"});
 
+  // Sections are read in a fixed order: a file with several errors always reports the same one.
   Scenario s;
   s.file = file;
   s.name = root["name"].text();
   if (auto d = root.find("description")) s.description = d->text();
   s.duration = root["duration"].positive_number();
   if (auto dt = root.find("dt")) s.dt = dt->positive_number();
-  if (auto seed = root.find("seed")) {
-    const int value = seed->integer();
-    if (value < 0) seed->fail("expected an integer >= 0");
-    s.seed = static_cast<std::uint64_t>(value);
-  }
-  if (auto wire = root.find("wire")) {
-    wire->expect_keys({"max_abs_value"});
-    const ConfigNode bound = (*wire)["max_abs_value"];
-    s.wire_max_abs_value = bound.positive_number();
-    if (!std::isfinite(s.wire_max_abs_value)) bound.fail("expected a finite number");
-  }
-  if (auto failure = root.find("failure")) {
-    failure->expect_keys({"deadline", "fade", "drop_after", "readmit_after", "liveliness_lease", "rejoin_tracking_error"});
-    FailurePolicy& f = s.failure;
-    const auto positive = [&](const char* key, double& value) {
-      if (auto v = failure->find(key)) value = v->positive_number();
-    };
-    positive("deadline", f.deadline);
-    positive("fade", f.fade);
-    positive("drop_after", f.drop_after);
-    positive("readmit_after", f.readmit_after);
-    positive("liveliness_lease", f.liveliness_lease);
-    positive("rejoin_tracking_error", f.rejoin_tracking_error);  // [m]
-    if (f.deadline < s.dt) (*failure)["deadline"].fail("expected at least dt (" + std::to_string(s.dt) + " s)");
-    if (f.drop_after <= f.deadline) {
-      (*failure)[failure->has("drop_after") ? "drop_after" : "deadline"].fail(
-          "expected drop_after > deadline (" + std::to_string(f.drop_after) + " <= " + std::to_string(f.deadline) + ")");
-    }
-  }
-  if (auto security = root.find("security")) {
-    security->expect_keys({"dir"});
-    const ConfigNode dir = (*security)["dir"];
-    s.security_dir = (std::filesystem::path(file).parent_path() / dir.text()).string();
-    if (!std::filesystem::is_directory(s.security_dir)) {
-      dir.fail("expected a directory of DDS Security material (deploy/security/generate.sh), got " + s.security_dir);
-    }
-  }
-  if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
-    root["duration"].fail("expected a whole number of control steps dt");
-  }
-  if (auto integrator = root.find("integrator")) {
-    integrator->expect_keys({"substeps"});
-    s.substeps = (*integrator)["substeps"].integer();
-    if (s.substeps < 1) (*integrator)["substeps"].fail("expected an integer >= 1");
-  }
-  if (auto output = root.find("output")) {
-    output->expect_keys({"sample_period"});
-    s.sample_period = (*output)["sample_period"].positive_number();
-    if (s.sample_period < s.dt) (*output)["sample_period"].fail("expected at least dt");
-  }
-
-  const ConfigNode traj = root["trajectory"];
-  traj.expect_keys({"offset", "amplitude", "omega", "phase"});
-  const std::vector<double> offset = traj["offset"].numbers();
-  const int m = static_cast<int>(offset.size());
-  if (m > kMaxTaskDim) traj["offset"].fail("expected at most " + std::to_string(kMaxTaskDim) + " axes");
-  auto axis_vector = [&](const char* key, double fallback) {
-    const std::vector<double> v = traj.has(key) ? traj[key].numbers(m, "one per axis of offset")
-                                                : std::vector<double>(m, fallback);
-    return VecX(Eigen::Map<const Eigen::VectorXd>(v.data(), m));
-  };
-  s.trajectory = {axis_vector("offset", 0.0), axis_vector("amplitude", 0.0),
-                  axis_vector("omega", 0.0), axis_vector("phase", 0.0)};
-
-  const ConfigNode sync = root["sync"];
-  sync.expect_keys({"law", "Ks", "d"});
-  const std::string law = sync["law"].text();
-  if (law == "none") s.law = SyncLaw::kNone;
-  else if (law == "eq17") s.law = SyncLaw::kOutput;
-  else if (law == "eq25") s.law = SyncLaw::kDelayCompensated;
-  else sync["law"].fail("expected none, eq17 or eq25, got '" + law + "'");
-  if (s.law != SyncLaw::kNone || sync.has("Ks")) {
-    s.ks = sync["Ks"].number();
-    if (s.ks < 0.0) sync["Ks"].fail("expected Ks >= 0");
-  }
-  const double default_d = sync.has("d") ? sync["d"].positive_number() : 1.0;
-
-  const std::optional<ConfigNode> shared_controller = root.find("controller");
-  if (shared_controller) {
-    shared_controller->expect_keys({"Kt", "Lambda", "KJ", "gamma_inv", "theta_hat0", "theta_hat0_scale"});
-  }
-  check_one_task_space(root["agents"]);
-  std::map<int, int> index_of_id;
-  for (const ConfigNode& a : root["agents"].items()) {
-    s.agents.push_back(parse_agent(a, shared_controller));
-    if (!index_of_id.emplace(s.agents.back().id, static_cast<int>(s.agents.size()) - 1).second) {
-      a["id"].fail("agent id " + std::to_string(s.agents.back().id) + " is used twice");
-    }
-  }
-  if (s.agents.empty()) root["agents"].fail("expected at least one agent");
+  if (auto seed = root.find("seed")) s.seed = parse_seed(*seed);
+  if (auto wire = root.find("wire")) s.wire_max_abs_value = parse_wire(*wire);
+  if (auto failure = root.find("failure")) s.failure = parse_failure(*failure, s.dt);
+  if (auto security = root.find("security")) s.security_dir = parse_security_dir(*security, file);
+  check_whole_steps(root["duration"], s);
+  if (auto integrator = root.find("integrator")) s.substeps = parse_substeps(*integrator);
+  if (auto output = root.find("output")) s.sample_period = parse_sample_period(*output, s.dt);
+  s.trajectory = parse_trajectory(root["trajectory"]);
+  const double default_d = parse_sync(root["sync"], s);
+  const std::optional<ConfigNode> controller_defaults = parse_controller_defaults(root);
+  const std::map<int, int> index_of_id = parse_agents(root["agents"], controller_defaults, s);
   check_trajectory(s, root);
 
-  if (auto links = root.find("links")) {
-    std::set<std::pair<int, int>> seen;
-    for (const ConfigNode& l : links->items()) {
-      l.expect_keys({"between", "from", "to", "delay", "jitter", "loss", "duplicate", "reorder", "faults",
-                     "seed", "buffer", "d"});
-      auto agent_index = [&](const ConfigNode& id_node) {
-        const auto it = index_of_id.find(id_node.integer());
-        if (it == index_of_id.end()) id_node.fail("no agent has id " + id_node.text());
-        return it->second;
-      };
-      std::vector<std::pair<int, int>> directions;
-      if (l.has("between")) {
-        if (l.has("from") || l.has("to")) l.fail("set between or from/to, not both");
-        const std::vector<ConfigNode> ends = l["between"].items();
-        if (ends.size() != 2) l["between"].fail("expected two agent ids");
-        const int a = agent_index(ends[0]), b = agent_index(ends[1]);
-        directions = {{a, b}, {b, a}};
-      } else {
-        directions = {{agent_index(l["from"]), agent_index(l["to"])}};
-      }
-      netem::LinkModelSpec model;
-      if (l.has("delay")) model.delay = parse_delay(l["delay"], file);
-      if (l.has("jitter")) model.jitter = parse_jitter(l["jitter"]);
-      if (l.has("loss")) model.loss = parse_loss(l["loss"]);
-      if (l.has("duplicate")) model.duplicate_probability = probability(l["duplicate"]);
-      if (l.has("reorder")) {
-        const ConfigNode reorder = l["reorder"];
-        reorder.expect_keys({"probability", "delay"});
-        model.reorder_probability = probability(reorder["probability"]);
-        model.reorder_delay = reorder["delay"].positive_number();
-      }
-      if (l.has("faults")) model.faults = parse_faults(l["faults"]);
-      const bool has_seed = l.has("seed");
-      const std::uint64_t own_seed = has_seed ? static_cast<std::uint64_t>(l["seed"].integer()) : 0;
-      std::optional<netem::JitterBufferOptions> buffer;
-      if (l.has("buffer")) buffer = parse_buffer(l["buffer"]);
-      else if (model.impaired()) buffer = netem::JitterBufferOptions{};  // what arrives is what plays
-      const double d = l.has("d") ? l["d"].positive_number() : default_d;
-      for (const auto& [from, to] : directions) {
-        const std::string name = "link " + std::to_string(s.agents[from].id) + "->" +
-                                 std::to_string(s.agents[to].id);
-        if (from == to) l.fail(name + " is a self-loop");
-        if (!seen.insert({from, to}).second) l.fail(name + " is listed twice");
-        // eq. (22): the theorems need dT/dt < 1; eq. (24): d_ji^2 <= 1 - max dT/dt.
-        const double rate = model.delay.rate_bound();
-        if (s.law == SyncLaw::kDelayCompensated && d * d > 1.0 - rate + 1e-12) {
-          l.fail(name + ": d = " + std::to_string(d) + " violates eq. 24 (d^2 <= 1 - max dT/dt = " +
-                 std::to_string(1.0 - rate) + ")");
-        }
-        if (rate >= 1.0) {
-          s.warnings.push_back(name + ": max dT/dt = " + std::to_string(rate) +
-                               " >= 1 violates eq. 22; the paper's guarantees do not hold");
-        }
-        model.seed = has_seed ? own_seed + static_cast<std::uint64_t>(from)
-                              : link_seed(s.seed, s.agents[from].id, s.agents[to].id);
-        s.links.push_back({from, to, model, buffer, d});
-      }
-    }
-  }
-
-  const CommunicationGraph graph = s.graph();
-  if (auto why = graph.balance_violation()) root["links"].fail("the graph is not balanced: " + *why);
-  if (auto why = graph.connectivity_violation()) {
-    root["links"].fail("the graph is not strongly connected: " + *why);
-  }
+  if (auto links = root.find("links")) parse_links(*links, index_of_id, default_d, s);
+  check_graph(root, s.graph());
   return s;
 }
 
