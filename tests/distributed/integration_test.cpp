@@ -303,11 +303,16 @@ TEST(Distributed, LiveViewServesStatusAndMetrics) {
   EXPECT_NE(missing.find("404"), std::string::npos);
 }
 
+/// `tasksync run` of the paper's eq. 25 scenario in real time, in the background, into `dir`.
+pid_t start_realtime_run(const std::string& id, const test::TempDir& dir) {
+  return start_tasksync({"run", scenario_path("paper-sim-delay25.yaml"), "--clock", "realtime", "--run-id", id,
+                         "--out", dir.path().string()});
+}
+
 TEST(Distributed, InterruptLeavesNoProcessAndAnIncompleteSummary) {
   const test::TempDir dir;
   const std::string id = run_id("interrupt");
-  const pid_t pid = start_tasksync({"run", scenario_path("paper-sim-delay25.yaml"), "--clock", "realtime", "--run-id",
-                                     id, "--out", dir.path().string()});
+  const pid_t pid = start_realtime_run(id, dir);
   ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::seconds(4));
   EXPECT_EQ(processes_mentioning(id), 6);  // launcher, coordinator, 4 agents
@@ -321,6 +326,29 @@ TEST(Distributed, InterruptLeavesNoProcessAndAnIncompleteSummary) {
   EXPECT_EQ(s["status"], "incomplete");
   EXPECT_LT(s["steps"].get<long>(), 20001);
   EXPECT_GT(s["steps"].get<long>(), 100);
+}
+
+// However the launcher dies, its children follow: each was started with PR_SET_PDEATHSIG, so the
+// kernel sends them SIGTERM, and the coordinator still writes what it recorded.
+TEST(Distributed, KilledLauncherLeavesNothingRunning) {
+  const test::TempDir dir;
+  const std::string id = run_id("sigkill");
+  const pid_t pid = start_realtime_run(id, dir);
+  ASSERT_GT(pid, 0);
+  for (int tries = 0; tries < 100 && processes_mentioning(id) < 6; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(processes_mentioning(id), 6);  // launcher, coordinator, 4 agents
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // into the run
+  kill(pid, SIGKILL);
+  ASSERT_EQ(waitpid(pid, nullptr, 0), pid);
+  // The orphans' own shutdown (a final summary, DDS teardown) is bounded by their grace periods.
+  for (int tries = 0; tries < 150 && processes_mentioning(id) > 0; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(processes_mentioning(id), 0);
+  const nlohmann::json s = test::read_json(dir.path() / "summary.json");
+  EXPECT_EQ(s["status"], "incomplete");
 }
 
 TEST(Distributed, AgentThatFailsToStartIsNamed) {

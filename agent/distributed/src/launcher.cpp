@@ -1,10 +1,12 @@
 #include "tasksync/distributed/launcher.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
@@ -12,8 +14,6 @@
 
 #include "tasksync/distributed/security.hpp"
 #include "tasksync/runtime/scenario.hpp"
-
-extern char** environ;
 
 namespace tasksync {
 namespace {
@@ -39,13 +39,34 @@ std::string self_path() {
   return path;
 }
 
+/// Starts argv as a child that the kernel sends SIGTERM when this launcher dies, however it dies
+/// (PR_SET_PDEATHSIG, kept across exec), so a SIGKILLed launcher leaves nothing running.
 pid_t spawn(const std::vector<std::string>& argv) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ);
-  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  int exec_error[2];  // the child's errno when exec fails; closed by a successful exec
+  if (pipe2(exec_error, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe2: ") + std::strerror(errno));
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("cannot start " + argv[0] + ": fork: " + std::strerror(errno));
+  if (pid == 0) {
+    // Only async-signal-safe calls until exec. A launcher gone before the prctl took effect would
+    // never send the signal: then leave at once.
+    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(127);
+    execvp(args[0], args.data());
+    const int error = errno;
+    (void)!write(exec_error[1], &error, sizeof error);
+    _exit(127);
+  }
+  close(exec_error[1]);
+  int error = 0;
+  const ssize_t got = read(exec_error[0], &error, sizeof error);
+  close(exec_error[0]);
+  if (got == static_cast<ssize_t>(sizeof error)) {
+    waitpid(pid, nullptr, 0);
+    throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(error));
+  }
   return pid;
 }
 
