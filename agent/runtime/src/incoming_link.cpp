@@ -4,7 +4,9 @@
 #include <span>
 
 namespace tasksync {
+namespace {
 
+/// LinkHealth's log over the run, as LinkResult keeps it.
 LinkResult::Health summarize(const LinkHealth& health) {
   LinkResult::Health out;
   out.deadline_missed = health.count(LinkEvent::Kind::kDeadlineMissed);
@@ -17,7 +19,6 @@ LinkResult::Health summarize(const LinkHealth& health) {
   return out;
 }
 
-namespace {
 bool sends_back(const Scenario& s, const LinkSpec& link) {
   return std::any_of(s.links.begin(), s.links.end(),
                      [&](const LinkSpec& back) { return back.from == link.to && back.to == link.from; });
@@ -74,20 +75,21 @@ long IncomingLink::needed_step(long k, double dt) const {
 
 LinkRead IncomingLink::read(double t, double dt, bool in_graph, VecX& r) {
   double staleness = 0.0;
-  const double effective = buffered_ ? read_buffered(t, r, staleness) : read_ideal(t, dt, r, staleness);
+  // T(t) once per step: the delay operator reads at t - T(t), and r_j(0) stands in while t < T(t).
+  const double delay = buffered_ ? 0.0 : spec_.delay().at(t);
+  const double effective = buffered_ ? read_buffered(t, r, staleness) : read_ideal(t, t - delay, dt, r, staleness);
   const double weight = health_.update(t, staleness, alive_ && in_graph, heard_);
   if (std::isnan(effective)) return {effective, 0.0};
   effective_.add(effective);
   // dT^/dt from the first sample that is not the start-up stand-in r_j(0).
-  if (buffered_ || t >= spec_.delay().at(t)) rate_.add(t, effective);
+  if (buffered_ || t >= delay) rate_.add(t, effective);
   return {effective, weight};
 }
 
-double IncomingLink::read_ideal(double t, double dt, VecX& r, double& staleness) {
+double IncomingLink::read_ideal(double t, double send_time, double dt, VecX& r, double& staleness) {
   // Under the real-time clock nothing may have arrived yet: the link then contributes nothing.
   staleness = std::nan("");
   if (history_->empty()) return std::nan("");
-  const double send_time = t - spec_.delay().at(t);
   double stands_for = 0.0;
   r = history_->at(send_time, policy_.deadline, &stands_for);  // r_j(0) before t = 0
   // Under the real-time clock the wanted sample may not have arrived yet (or never will): the

@@ -84,9 +84,9 @@ class IncomingLink {
   LinkResult result() const;
 
  private:
-  /// Interpolation of the sender's history, holding across gaps longer than the failure
-  /// deadline; returns T^ (NaN: nothing yet) and sets the data's staleness.
-  double read_ideal(double t, double dt, VecX& r, double& staleness);
+  /// Interpolation of the sender's history at `send_time` = t - T(t), holding across gaps
+  /// longer than the failure deadline; returns T^ (NaN: nothing yet) and sets the data's staleness.
+  double read_ideal(double t, double send_time, double dt, VecX& r, double& staleness);
   /// Shim and jitter buffer; returns T^, or NaN on a gap, and sets the time since the last
   /// release (NaN: nothing released yet).
   double read_buffered(double t, VecX& r, double& staleness);

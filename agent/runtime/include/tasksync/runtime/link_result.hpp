@@ -48,7 +48,4 @@ struct LinkResult {
   std::optional<Dds> dds;
 };
 
-/// LinkHealth's log over the run, as LinkResult keeps it.
-LinkResult::Health summarize(const LinkHealth& health);
-
 }  // namespace tasksync
