@@ -104,6 +104,7 @@ endforeach()
 # Its own binary: it replaces the C allocator to count allocations, and runs the step on the
 # checked libraries.
 tasksync_test(allocation_tests runtime/allocation_test.cpp RUNTIME tasksync_wire_checked)
+target_link_libraries(allocation_tests PRIVATE tasksync::transport)
 
 # The libFuzzer target under ASan + UBSan, in a clang build of its own next to this one, for at
 # least 10^5 inputs (tests/fuzz/run_fuzzer.sh, docs/reliability.md). Serial: it compiles with

@@ -133,7 +133,7 @@ class Peer {
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     transport::DdsTransport net(endpoint(run_id, write));
     struct Discard final : transport::Sink {
-      void on_message(std::uint32_t, std::span<const std::uint8_t>) override {}
+      void on_message(std::uint32_t, std::span<const std::uint8_t>, std::int64_t) override {}
     } discard;
     const std::vector<std::uint8_t> payload(56, 0x2a);
     for (;;) {
@@ -191,7 +191,7 @@ void BM_DdsTakeOne(benchmark::State& bench) {
   if (!matched(net, false)) return bench.SkipWithError("no writer matched");
   struct Count final : transport::Sink {
     long n = 0;
-    void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+    void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) override {
       n += !bytes.empty();
     }
   } sink;

@@ -46,6 +46,7 @@ class Group {
         coordinator_(bus.connect({0})) {  // the coordinator reads no outputs
     if (neighbours_now) connect_neighbours();
     bus.set_peers([this] { act(); });
+    bus.set_clock([this] { return transit_ns ? arrival_ns_ : realtime_ns(); });
   }
 
   void connect_neighbours() { neighbours_ = bus_.connect({static_cast<std::uint32_t>(id_)}); }
@@ -57,6 +58,8 @@ class Group {
   long silent_from = -1;
   long stop_after = -1;                       ///< STOP once telemetry of this step arrived
   int connect_neighbours_after = -1;          ///< hook runs before the neighbours appear
+  /// The neighbours' samples arrive (the bus's clock) this long after their wall stamp [ns].
+  std::optional<std::int64_t> transit_ns;
 
   // What the group saw.
   int runs = 0;
@@ -90,7 +93,7 @@ class Group {
 
   struct Messages final : transport::Sink {
     std::vector<std::vector<std::uint8_t>> got;
-    void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override { got.emplace_back(bytes.begin(), bytes.end()); }
+    void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) override { got.emplace_back(bytes.begin(), bytes.end()); }
   };
 
   void take_control() {
@@ -130,7 +133,7 @@ class Group {
   void release_neighbours() {
     struct Newest final : transport::Sink {
       long step = -1;
-      void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+      void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) override {
         wire::AgentOutput m;
         if (m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) step = std::max(step, static_cast<long>(m.step()));
       }
@@ -144,8 +147,10 @@ class Group {
       for (const int link : graph_.incoming(index_)) {
         const OutputSample& out = reference_.outputs[released_][s_.links[link].from];
         if (out.sender == silent_sender && released_ >= silent_from) continue;
+        const std::int64_t wall_ns = realtime_ns();
+        if (transit_ns) arrival_ns_ = wall_ns + *transit_ns;
         neighbours_->publish(Channel::kOutput, static_cast<std::uint32_t>(out.sender),
-                             wire::encode_output(out, realtime_ns(), codec_));
+                             wire::encode_output(out, wall_ns, codec_));
       }
     }
   }
@@ -158,6 +163,7 @@ class Group {
   std::unique_ptr<transport::MemoryTransport> coordinator_, neighbours_;
   bool start_sent_ = false, stop_sent_ = false;
   long released_ = -1, agent_newest_ = -1;
+  std::int64_t arrival_ns_ = 0;  ///< what the bus stamps, while transit_ns is set
   wire::Codec codec_;
 };
 
@@ -301,6 +307,31 @@ TEST(AgentProcess, SilentNeighbourIsDroppedInRealTime) {
   EXPECT_EQ(group.report->links(1).health().dropped(), 0u);  // agent 4 kept sending
   EXPECT_TRUE(group.report->has_loop());
   EXPECT_EQ(group.report->loop().steps(), static_cast<std::uint64_t>(f.s.steps() + 1));
+}
+
+// A sample's latency is its arrival stamp minus its wall stamp, under both clocks: not the time
+// the agent takes it, which in real time is at its next step.
+TEST(AgentProcess, LatencyIsArrivalMinusPublish) {
+  constexpr std::int64_t kTransitNs = 250'000;
+  for (const Clock clock : {Clock::kRealtime, Clock::kVirtual}) {
+    Fixture f("paper-sim-sync.yaml", {"duration=0.2"}, clock);
+    auto net = f.agent_endpoint();
+    Group group(f.s, 0, f.reference, f.bus);
+    group.start_lead_ns = 20'000'000;
+    group.transit_ns = kTransitNs;
+    AgentProcess agent(f.s, f.options, 0, *net);
+    EXPECT_EQ(agent.run(), 0) << agent.report().error();
+    ASSERT_TRUE(group.report.has_value());
+    ASSERT_EQ(group.report->links_size(), 2);
+    for (const wire::LinkStats& link : group.report->links()) {
+      EXPECT_EQ(link.received(), static_cast<std::uint64_t>(f.s.steps() + 1)) << link.from();
+      // DelayStatistics keeps the max exactly and quantiles to its bins' resolution.
+      EXPECT_DOUBLE_EQ(link.latency_max(), kTransitNs * 1e-9) << link.from();
+      EXPECT_NEAR(link.latency_p50(), kTransitNs * 1e-9, 0.03 * kTransitNs * 1e-9) << link.from();
+      EXPECT_NEAR(link.latency_p99(), kTransitNs * 1e-9, 0.03 * kTransitNs * 1e-9) << link.from();
+      EXPECT_EQ(link.health().dds_arrivals_overflowed(), 0u);
+    }
+  }
 }
 
 // STOP is taken at the next control take: every 64 steps while stepping, and at once in a

@@ -127,8 +127,8 @@ class Responder final : public transport::Sink {
           }
         }) {}
   ~Responder() override { thread_.join(); }
-  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
-    const std::int64_t t2 = realtime_ns();
+  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override {
+    const std::int64_t t2 = arrival_ns;
     wire::RunControl m;
     if (!wire::decode_control(bytes, m) || m.run_id() != run_id_ || m.kind() != wire::RunControl::CLOCK_PROBE) return;
     if (m.agent() != id_) {

@@ -46,7 +46,7 @@ class FailingControl final : public transport::Transport {
 /// The STOP messages seen, by reason.
 struct StopSink final : transport::Sink {
   std::vector<std::string> reasons;
-  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) override {
     wire::RunControl m;
     if (wire::decode_control(bytes, m) && m.kind() == wire::RunControl::STOP) reasons.push_back(m.reason());
   }

@@ -114,7 +114,7 @@ void expect_run_equals_sim(const std::string& scenario, const std::string& id) {
   for (const char* key : {"telemetry_gaps", "coordinator_gap", "telemetry_unsent", "live_graph"}) a.erase(key);
   for (auto& link : a["links"]) {  // wall-clock measurements: null in sim
     EXPECT_EQ(link["dds_liveliness_lost"], 0) << link;  // no deadline is set under the virtual clock
-    for (const char* key : {"dds_deadline_missed", "dds_liveliness_lost", "network_latency_p50", "network_latency_p99", "network_latency_max",
+    for (const char* key : {"dds_deadline_missed", "dds_liveliness_lost", "dds_arrivals_overflowed", "network_latency_p50", "network_latency_p99", "network_latency_max",
                             "clock_offset_correction", "network_latency_corrected_p50",
                             "network_latency_corrected_p99", "network_latency_corrected_max"}) {
       link.erase(key);

@@ -75,7 +75,7 @@ TEST(Wire, LinkStatisticsRoundTrip) {
   r.health.events = {{LinkEvent::Kind::kDeadlineMissed, 1.5, DropCause::kNone},
                      {LinkEvent::Kind::kDropped, 1.75, DropCause::kPeer},
                      {LinkEvent::Kind::kReadmitted, 3.0, DropCause::kNone}};
-  r.dds = LinkResult::Dds{7, 8};
+  r.dds = LinkResult::Dds{7, 8, 9};
 
   wire::LinkStats stats;
   wire::put_link(r, stats);
@@ -112,6 +112,7 @@ TEST(Wire, LinkStatisticsRoundTrip) {
   ASSERT_TRUE(back.dds.has_value());
   EXPECT_EQ(back.dds->deadline_missed, 7);
   EXPECT_EQ(back.dds->liveliness_lost, 8);
+  EXPECT_EQ(back.dds->arrivals_overflowed, 9);
 
   // An event of a kind or cause this build does not know is left out, not cast.
   stats.mutable_health()->mutable_events(0)->set_kind(static_cast<wire::LinkEvent::Kind>(9));

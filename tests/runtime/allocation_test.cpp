@@ -12,6 +12,8 @@
 #include <cerrno>
 #include <cstdlib>
 #include <kdl/jacobian.hpp>
+#include <thread>
+#include <unistd.h>
 #include <vector>
 
 #include "arms.hpp"
@@ -19,14 +21,16 @@
 #include "tasksync/distributed/input_validator.hpp"
 #include "tasksync/plant/kdl_reference.hpp"
 #include "tasksync/runtime/agent_node.hpp"
+#include "tasksync/transport/dds_transport.hpp"
 
 namespace {
-std::atomic<bool> g_counting{false};
+/// Only the thread under test counts: the DDS transport's test has Cyclone's threads beside it.
+thread_local bool g_counting = false;
 std::atomic<long> g_allocations{0};
 std::atomic<long> g_frees{0};
 
 void count(std::atomic<long>& counter) {
-  if (g_counting.load(std::memory_order_relaxed)) counter.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting) counter.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
 
@@ -73,7 +77,7 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept
 }  // extern "C"
 
 namespace {
-/// Counts calls into the allocator, and forbids Eigen's allocations, while it lives.
+/// Counts this thread's calls into the allocator, and forbids Eigen's allocations, while it lives.
 class CountingScope {
  public:
   CountingScope() {
@@ -165,6 +169,48 @@ TEST(Allocation, ValidatedReceivePathDoesNotAllocate) {
   EXPECT_EQ(counting.allocations(), 0);
   EXPECT_EQ(counting.frees(), 0);
   EXPECT_EQ(accepted, 501 * static_cast<long>(receiver.links().size()));
+}
+
+// The control thread's take of real-time outputs over DDS: the samples wait in the arrival queue,
+// filed there by the reader's listener on another thread; handing them over does not allocate.
+TEST(Allocation, RealtimeOutputTakeDoesNotAllocate) {
+  transport::DdsOptions o;
+  o.run_id = "allocation" + std::to_string(getpid());
+  o.realtime_outputs = true;
+  o.output_sender = 1;
+  o.output_subscriptions = {1};
+  o.write[static_cast<int>(transport::Channel::kOutput)] = true;
+  transport::DdsTransport writer(o);
+  o.write = {};
+  o.read[static_cast<int>(transport::Channel::kOutput)] = true;
+  transport::DdsTransport reader(o);
+  for (int tries = 0; tries < 200 && writer.matched_readers(transport::Channel::kOutput) < 1; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(writer.matched_readers(transport::Channel::kOutput), 1);
+  struct Sum final : transport::Sink {
+    long messages = 0, bytes = 0;
+    void on_message(std::uint32_t, std::span<const std::uint8_t> b, std::int64_t) override {
+      ++messages;
+      bytes += static_cast<long>(b.size());
+    }
+  } sum;
+  const std::vector<std::uint8_t> payload(60, 7);  // about an AgentOutput
+  long allocations = 0, frees = 0;
+  for (int round = 0; round < 20; ++round) {  // the first rounds warm the queue's slots
+    for (int k = 0; k < 3; ++k) writer.publish(transport::Channel::kOutput, 1, payload);
+    CountingScope counting;
+    reader.take(transport::Channel::kOutput, sum);
+    counting.stop();
+    if (round >= 2) {
+      allocations += counting.allocations();
+      frees += counting.frees();
+    }
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(frees, 0);
+  EXPECT_EQ(sum.messages, 60);  // in-process delivery: filed before publish returns
+  EXPECT_EQ(sum.bytes, 60 * 60);
 }
 
 // The instrument works: every entry point of the C allocator is counted, whoever calls it.

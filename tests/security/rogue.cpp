@@ -55,7 +55,7 @@ struct Counter final : tasksync::transport::Sink {
   long count = 0;
   std::uint32_t replay_key = 0;
   std::vector<std::vector<std::uint8_t>>* captured = nullptr;
-  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t) override {
     if (own_sample(bytes)) return;
     ++count;
     if (captured && key == replay_key) captured->emplace_back(bytes.begin(), bytes.end());

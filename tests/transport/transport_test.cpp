@@ -21,8 +21,10 @@ namespace {
 
 struct Collect final : Sink {
   std::vector<std::pair<std::uint32_t, std::vector<std::uint8_t>>> got;
-  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
+  std::vector<std::int64_t> arrivals;  ///< each message's arrival stamp [ns]
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override {
     got.push_back({key, {bytes.begin(), bytes.end()}});
+    arrivals.push_back(arrival_ns);
   }
 };
 
@@ -31,7 +33,7 @@ struct ThrowOn final : Sink {
   explicit ThrowOn(std::uint8_t poison) : poison(poison) {}
   std::uint8_t poison;
   std::vector<std::uint8_t> firsts;  ///< first byte of each message handed over
-  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
+  void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) override {
     firsts.push_back(bytes[0]);
     if (bytes[0] == poison) throw std::runtime_error("the sink fails");
   }
@@ -43,17 +45,17 @@ std::vector<std::uint8_t> firsts(const Collect& c) {
   return out;
 }
 
-/// Telemetry messages 0..4 from `writer`; sinks at `reader` throw on 2, then on 3: each take()
+/// Messages 0..4 on `channel` from `writer`; sinks at `reader` throw on 2, then on 3: each take()
 /// passes the exception on and hands what follows to the next take(), which still works after.
-void check_sink_that_throws(Transport& writer, Transport& reader) {
-  for (std::uint8_t k = 0; k < 5; ++k) ASSERT_TRUE(writer.publish(Channel::kTelemetry, 1, std::vector<std::uint8_t>{k}));
+void check_sink_that_throws(Transport& writer, Transport& reader, Channel channel = Channel::kTelemetry) {
+  for (std::uint8_t k = 0; k < 5; ++k) ASSERT_TRUE(writer.publish(channel, 5, std::vector<std::uint8_t>{k}));
   writer.flush();
   ThrowOn on_2(2);
   bool threw = false;
   for (int tries = 0; tries < 200 && !threw; ++tries) {
     reader.wait(std::chrono::milliseconds(10));
     try {
-      reader.take(Channel::kTelemetry, on_2);
+      reader.take(channel, on_2);
     } catch (const std::runtime_error&) {
       threw = true;
     }
@@ -61,14 +63,14 @@ void check_sink_that_throws(Transport& writer, Transport& reader) {
   ASSERT_TRUE(threw);
   EXPECT_EQ(on_2.firsts, (std::vector<std::uint8_t>{0, 1, 2}));
   ThrowOn on_3(3);
-  EXPECT_THROW(reader.take(Channel::kTelemetry, on_3), std::runtime_error);
+  EXPECT_THROW(reader.take(channel, on_3), std::runtime_error);
   EXPECT_EQ(on_3.firsts, (std::vector<std::uint8_t>{3}));
-  ASSERT_TRUE(writer.publish(Channel::kTelemetry, 1, std::vector<std::uint8_t>{5}));
+  ASSERT_TRUE(writer.publish(channel, 5, std::vector<std::uint8_t>{5}));
   writer.flush();
   Collect rest;
   for (int tries = 0; tries < 200 && rest.got.size() < 2; ++tries) {
     reader.wait(std::chrono::milliseconds(10));
-    reader.take(Channel::kTelemetry, rest);
+    reader.take(channel, rest);
   }
   EXPECT_EQ(firsts(rest), (std::vector<std::uint8_t>{4, 5}));
 }
@@ -89,6 +91,23 @@ TEST(MemoryTransport, DeliversInOrderToEveryEndpoint) {
   EXPECT_EQ(got.got[0].second, one);
   EXPECT_EQ(got.got[1].second, two);
   EXPECT_EQ(b->take(Channel::kTelemetry, got), 0);
+}
+
+// A message arrives when it is published: it carries the bus clock's time of the publish.
+TEST(MemoryTransport, StampsArrivalAtPublish) {
+  MemoryBus bus;
+  std::int64_t now_ns = 1'000;
+  bus.set_clock([&] { return now_ns; });
+  auto a = bus.connect(), b = bus.connect();
+  a->publish(Channel::kOutput, 7, std::vector<std::uint8_t>{1});
+  now_ns = 5'000;
+  a->publish(Channel::kControl, 7, std::vector<std::uint8_t>{2});
+  now_ns = 9'000;  // taken later: the stamps stay
+  Collect output, control;
+  b->take(Channel::kOutput, output);
+  b->take(Channel::kControl, control);
+  EXPECT_EQ(output.arrivals, (std::vector<std::int64_t>{1'000}));
+  EXPECT_EQ(control.arrivals, (std::vector<std::int64_t>{5'000}));
 }
 
 // As over DDS: an endpoint reads the outputs of the senders it subscribes to, everything on the
@@ -223,6 +242,71 @@ TEST(DdsTransport, SinkThatThrowsLosesNothingAfterIt) {
   DdsTransport reader(endpoint(run, false, false, true));
   ASSERT_TRUE(matched(writer, {Channel::kTelemetry}));
   check_sink_that_throws(writer, reader);
+}
+
+// Real-time outputs are stamped by the reader's listener when they arrive, not when taken: taken
+// 50 ms after they were published, every stamp still lies within a few ms of its publish.
+TEST(DdsTransport, RealtimeOutputsAreStampedOnArrival) {
+  const std::string run = unique_run_id("arrival_stamp");
+  DdsTransport writer(endpoint(run, true, true, false));
+  DdsTransport reader(endpoint(run, true, false, true));
+  ASSERT_TRUE(matched(writer, {Channel::kOutput}));
+  std::vector<std::int64_t> before, after;  // each publish's bounds [ns]
+  for (std::uint8_t k = 0; k < 5; ++k) {
+    before.push_back(realtime_ns());
+    ASSERT_TRUE(writer.publish(Channel::kOutput, 5, std::vector<std::uint8_t>{k}));
+    after.push_back(realtime_ns());
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  Collect got;
+  const std::int64_t taken_ns = realtime_ns();
+  for (int tries = 0; tries < 200 && got.got.size() < 5; ++tries) {
+    reader.take(Channel::kOutput, got);
+    reader.wait(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(got.got.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(got.got[k].second[0], k);
+    EXPECT_GE(got.arrivals[k], before[k]) << k;
+    EXPECT_LE(got.arrivals[k], after[k] + 3'000'000) << k;  // 3 ms, against a take >= 50 ms late
+    EXPECT_LT(got.arrivals[k], taken_ns) << k;
+  }
+}
+
+// The arrival queue holds the newest kRealtimeOutputDepth samples of a sender that are not taken,
+// and counts the ones it pushed out; an arrival wakes wait().
+TEST(DdsTransport, ArrivalQueueKeepsTheNewestAndCountsTheOverflow) {
+  const std::string run = unique_run_id("arrival_overflow");
+  DdsTransport writer(endpoint(run, true, true, false));
+  DdsTransport reader(endpoint(run, true, false, true));
+  ASSERT_TRUE(matched(writer, {Channel::kOutput}));
+  constexpr int kExtra = 10;
+  for (int k = 0; k < kRealtimeOutputDepth + kExtra; ++k) {
+    ASSERT_TRUE(writer.publish(Channel::kOutput, 5, std::vector<std::uint8_t>{static_cast<std::uint8_t>(k)}));
+  }
+  const auto waited_from = std::chrono::steady_clock::now();
+  reader.wait(std::chrono::seconds(20));
+  EXPECT_LT(std::chrono::steady_clock::now() - waited_from, std::chrono::seconds(10)) << "wait() missed the arrivals";
+  for (int tries = 0; tries < 200 && reader.sender_status(0).arrivals_overflowed < kExtra; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(reader.sender_status(0).arrivals_overflowed, kExtra);
+  Collect got;
+  for (int tries = 0; tries < 200 && got.got.size() < static_cast<std::size_t>(kRealtimeOutputDepth); ++tries) {
+    reader.take(Channel::kOutput, got);
+  }
+  ASSERT_EQ(got.got.size(), static_cast<std::size_t>(kRealtimeOutputDepth));
+  for (int k = 0; k < kRealtimeOutputDepth; ++k) EXPECT_EQ(got.got[k].second[0], k + kExtra) << k;
+  EXPECT_EQ(reader.take(Channel::kOutput, got), 0);
+}
+
+TEST(DdsTransport, SinkThatThrowsOnRealtimeOutputsLosesNothingAfterIt) {
+  const std::string run = unique_run_id("throwing_sink_rt");
+  DdsTransport writer(endpoint(run, true, true, false));
+  DdsTransport reader(endpoint(run, true, false, true));
+  ASSERT_TRUE(matched(writer, {Channel::kOutput}));
+  check_sink_that_throws(writer, reader, Channel::kOutput);
 }
 
 /// A reader in another process (stalled_reader.cpp) that matches `run`'s telemetry and control

@@ -76,13 +76,12 @@ class AgentProcess::ControlSink final : public transport::Sink {
  public:
   ControlSink(const Scenario& scenario, const std::string& run_id, int id, bool realtime)
       : validator(scenario, run_id, realtime, "agent " + std::to_string(id)), id_(static_cast<std::uint32_t>(id)) {}
-  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
-    const std::int64_t taken_ns = realtime_ns();  // t2 of a clock probe
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override {
     wire::RunControl message;
     if (!validator.check(key, bytes, message)) return;
     if (message.kind() == wire::RunControl::CLOCK_PROBE && message.agent() == id_) {
       probe = message;
-      probe_taken_ns = taken_ns;
+      probe_arrival_ns = arrival_ns;  // t2
       probe_pending = true;
     } else if (message.kind() == wire::RunControl::START ||
                (message.kind() == wire::RunControl::RUNNING && message.agent() != id_ && !started)) {
@@ -100,19 +99,20 @@ class AgentProcess::ControlSink final : public transport::Sink {
   std::string stop_reason;
   bool probe_pending = false;  ///< a clock probe awaits its reply
   wire::RunControl probe;
-  std::int64_t probe_taken_ns = 0;
+  std::int64_t probe_arrival_ns = 0;
   wire::ControlValidator validator;
 
  private:
   std::uint32_t id_;
 };
 
-/// Hands each neighbour output to the node's receive gate, stamped with when it was taken.
+/// Hands each neighbour output to the node's receive gate with the transport's arrival stamp: in
+/// real time the moment it arrived, not the step that takes it (its latency is the transit).
 class AgentProcess::OutputSink final : public transport::Sink {
  public:
   OutputSink(const Scenario& scenario, AgentNode& node) : validator(scenario, node) {}
-  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
-    validator.admit(key, bytes, realtime_ns());
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override {
+    validator.admit(key, bytes, arrival_ns);
   }
   wire::OutputValidator validator;
 };
@@ -162,7 +162,7 @@ void AgentProcess::take_control() {
   if (!control_->probe_pending) return;
   control_->probe_pending = false;
   net_.publish(Channel::kControl, id_,
-               wire::encode_control(clock_reply(control_->probe, control_->probe_taken_ns, realtime_ns())));
+               wire::encode_control(clock_reply(control_->probe, control_->probe_arrival_ns, realtime_ns())));
   net_.flush();
 }
 
@@ -345,7 +345,8 @@ void AgentProcess::fill_report() {
   for (std::size_t slot = 0; slot < node_->links().size(); ++slot) {
     const IncomingLink& link = node_->links()[slot];
     LinkResult result = link.result();
-    result.dds = LinkResult::Dds{senders_[slot].deadline_missed, senders_[slot].liveliness_lost};
+    result.dds = LinkResult::Dds{senders_[slot].deadline_missed, senders_[slot].liveliness_lost,
+                                 senders_[slot].arrivals_overflowed};
     wire::LinkStats* stats = report_.add_links();
     stats->set_from(static_cast<std::uint32_t>(link.sender()));
     stats->set_to(static_cast<std::uint32_t>(id_));

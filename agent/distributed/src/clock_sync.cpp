@@ -23,8 +23,8 @@ class ReplySink final : public transport::Sink {
     seq_ = seq;
     replied = false;
   }
-  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override {
-    const std::int64_t t4 = realtime_ns();  // stamped first: it is part of the round trip
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override {
+    const std::int64_t t4 = arrival_ns;  // the reply's arrival is part of the round trip
     wire::RunControl m;
     if (!validator_.check(key, bytes, m) || key != agent_ || m.kind() != wire::RunControl::CLOCK_REPLY ||
         m.probe_seq() != seq_) {

@@ -27,7 +27,7 @@ constexpr std::int64_t kRealtimeStartLeadNs = 500'000'000;
 ReadySink::ReadySink(const Scenario& scenario, const std::string& run_id, bool realtime)
     : validator(scenario, run_id, realtime, "coordinator"), s_(scenario), ready_(scenario.agents.size()) {}
 
-void ReadySink::on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) {
+void ReadySink::on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t) {
   wire::RunControl m;
   if (!validator.check(key, bytes, m)) return;
   if (m.kind() == wire::RunControl::READY) ready_[wire::agent_index(s_, m.agent())] = true;  // a known agent

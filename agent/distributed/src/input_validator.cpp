@@ -38,7 +38,7 @@ OutputValidator::OutputValidator(const Scenario& scenario, AgentNode& node, std:
       task_dim_(scenario.trajectory.dim()),
       max_lead_(static_cast<long>(history_capacity(scenario))) {}
 
-OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t taken_ns) {
+OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) {
   // The envelope key names the link, so even a message that does not parse is counted on it.
   const int slot = node_.slot_of(static_cast<int>(key));
   if (slot < 0) {
@@ -63,7 +63,7 @@ OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uin
   }
   sample_.hears_count = message_.hears_size();
   for (int i = 0; i < sample_.hears_count; ++i) sample_.hears[i] = static_cast<int>(message_.hears(i));
-  link.add_latency(static_cast<double>(taken_ns - message_.wall_send_ns()) * 1e-9);
+  link.add_latency(static_cast<double>(arrival_ns - message_.wall_send_ns()) * 1e-9);
   node_.receive(slot, sample_);
   return {slot, std::nullopt};
 }

@@ -84,7 +84,6 @@ static std::int64_t now_ns(clockid_t clock) {
   clock_gettime(clock, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
-std::int64_t realtime_ns() { return now_ns(CLOCK_REALTIME); }
 std::int64_t monotonic_ns() { return now_ns(CLOCK_MONOTONIC); }
 
 }  // namespace tasksync

@@ -11,7 +11,7 @@ TelemetryIntake::TelemetryIntake(const Scenario& scenario, bool realtime, StepAl
     : s_(scenario), graph_(scenario.graph()), aligner_(scenario, realtime, kAgentLostAfter, std::move(record)),
       live_graph_(scenario), reports_(scenario.agents.size()), effective_now_(scenario.links.size(), std::nan("")) {}
 
-void TelemetryIntake::on_message(std::uint32_t, std::span<const std::uint8_t> bytes) {
+void TelemetryIntake::on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) {
   const auto now = StepAligner::SteadyClock::now();
   if (!wire::parse_telemetry(bytes, codec_)) {
     ++invalid_;

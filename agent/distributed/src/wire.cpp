@@ -186,6 +186,7 @@ void put_link(const LinkResult& r, wire::LinkStats& out) {
   if (r.dds) {
     h.set_dds_deadline_missed(r.dds->deadline_missed);
     h.set_dds_liveliness_lost(r.dds->liveliness_lost);
+    h.set_dds_arrivals_overflowed(r.dds->arrivals_overflowed);
   }
 }
 
@@ -218,7 +219,8 @@ LinkResult get_link(const wire::LinkStats& l) {
     if (!wire::LinkEvent::Kind_IsValid(e.kind()) || !wire::LinkEvent::Cause_IsValid(e.cause())) continue;
     r.health.events.push_back({from_wire(e.kind()), e.t(), from_wire(e.cause())});
   }
-  r.dds = LinkResult::Dds{static_cast<long>(h.dds_deadline_missed()), static_cast<long>(h.dds_liveliness_lost())};
+  r.dds = LinkResult::Dds{static_cast<long>(h.dds_deadline_missed()), static_cast<long>(h.dds_liveliness_lost()),
+                          static_cast<long>(h.dds_arrivals_overflowed())};
   return r;
 }
 

@@ -182,6 +182,7 @@ nlohmann::json RunMetrics::summary() const {
     if (l.dds) {
       link["dds_deadline_missed"] = l.dds->deadline_missed;
       link["dds_liveliness_lost"] = l.dds->liveliness_lost;
+      link["dds_arrivals_overflowed"] = l.dds->arrivals_overflowed;
     }
     links.push_back(link);
   }

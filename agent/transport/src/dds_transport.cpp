@@ -2,6 +2,7 @@
 
 #include <dds/dds.h>
 
+#include <atomic>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +38,8 @@ void report(dds_return_t rc, const char* what) noexcept {
 
 using Qos = std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)>;
 Qos make_qos() { return {dds_create_qos(), &dds_delete_qos}; }
+/// A reader copies its listener at creation.
+using Listener = std::unique_ptr<dds_listener_t, decltype(&dds_delete_listener)>;
 
 /// One batch of samples that dds_take loaned from Cyclone, given back on every way out of the
 /// scope, so that a sink's exception cannot keep Cyclone's buffers.
@@ -67,6 +70,101 @@ class Loan {
   void* samples_[kBatch] = {nullptr};  // a null first entry asks Cyclone for a loan
   dds_sample_info_t infos_[kBatch];
   int size_ = 0;
+};
+
+/// The real-time outputs of one sender, taken from DDS by the reader's listener the moment they
+/// arrive and stamped then: a sample's latency is its transit, not also the wait for the
+/// receiver's next take (docs/transport.md). The listener fills one ring of
+/// kRealtimeOutputDepth slots; take() swaps it for its own emptied one under a lock held for the
+/// swap alone, which it only tries (a 1 kHz loop never waits on Cyclone's thread), and hands the
+/// messages over without the lock. Where the ring is full the oldest gives way, as in the
+/// keep-last reader history the listener empties, and is counted.
+class ArrivalQueue {
+ public:
+  /// @param wake set when a message is filed, so that DdsTransport::wait() returns
+  void set_wake(dds_entity_t wake) { wake_ = wake; }
+
+  /// Cyclone's data-available listener of the sender's reader: calls for one reader never overlap
+  /// (Cyclone serializes them). Runs on Cyclone's receive thread, so it throws nothing.
+  static void on_data_available(dds_entity_t reader, void* self) noexcept {
+    static_cast<ArrivalQueue*>(self)->file(reader);
+  }
+
+  /// Hands over what take() had left after a sink's exception, then everything filed since.
+  int hand_over(Sink& sink) {
+    int count = drain(sink);
+    if (mutex_.try_lock()) {  // else the listener is filing right now: the next take() gets it all
+      std::swap(filling_, handing_);
+      mutex_.unlock();
+      count += drain(sink);
+    }
+    return count;
+  }
+  long overflowed() const { return overflowed_.load(std::memory_order_relaxed); }
+
+ private:
+  struct Arrival {
+    std::uint32_t key = 0;
+    std::int64_t arrival_ns = 0;
+    std::vector<std::uint8_t> bytes;  ///< keeps its capacity: a warm slot does not allocate
+  };
+  struct Ring {
+    std::array<Arrival, kRealtimeOutputDepth> slots;
+    int first = 0, size = 0;
+  };
+
+  void file(dds_entity_t reader) noexcept {
+    const std::int64_t arrival_ns = realtime_ns();  // first: what follows is not transit
+    try {
+      for (bool full = true; full;) {
+        Loan loan(reader);
+        full = loan.size() == Loan::kBatch;
+        const std::lock_guard<std::mutex> lock(mutex_);
+        for (int i = 0; i < loan.size(); ++i) {
+          if (const tasksync_Envelope* m = loan[i]) push(*m, arrival_ns);
+        }
+      }
+      report(dds_set_guardcondition(wake_, true), "set_guardcondition");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tasksync: output listener: %s\n", e.what());
+    }
+  }
+
+  /// Under mutex_.
+  void push(const tasksync_Envelope& m, std::int64_t arrival_ns) {
+    Ring& ring = *filling_;
+    if (ring.size == kRealtimeOutputDepth) {
+      ring.first = (ring.first + 1) % kRealtimeOutputDepth;
+      --ring.size;
+      overflowed_.fetch_add(1, std::memory_order_relaxed);
+    }
+    Arrival& slot = ring.slots[(ring.first + ring.size) % kRealtimeOutputDepth];
+    ++ring.size;
+    slot.key = m.key;
+    slot.arrival_ns = arrival_ns;
+    slot.bytes.assign(m.payload._buffer, m.payload._buffer + m.payload._length);
+  }
+
+  /// The listener never touches handing_, so its slots stay valid while a sink reads them.
+  int drain(Sink& sink) {
+    Ring& ring = *handing_;
+    int count = 0;
+    while (ring.size > 0) {
+      const Arrival& a = ring.slots[ring.first];
+      ring.first = (ring.first + 1) % kRealtimeOutputDepth;  // first: the message a sink throws on counts as taken
+      --ring.size;
+      sink.on_message(a.key, a.bytes, a.arrival_ns);
+      ++count;
+    }
+    return count;
+  }
+
+  std::mutex mutex_;
+  std::array<Ring, 2> rings_;
+  Ring* filling_ = &rings_[0];  ///< the listener's, under mutex_
+  Ring* handing_ = &rings_[1];  ///< take()'s
+  std::atomic<long> overflowed_{0};
+  dds_entity_t wake_ = 0;
 };
 
 const char* channel_name(int c) {
@@ -196,9 +294,13 @@ struct DdsTransport::Entities {
   struct Message {
     std::uint32_t key;
     std::vector<std::uint8_t> bytes;
+    std::int64_t taken_ns;
   };
   std::array<std::deque<Message>, kChannelCount> pending;
   std::vector<SenderStatus> senders;  ///< per output reader: the last status read
+  /// Real-time outputs only: per output reader, what its listener took on arrival.
+  std::vector<ArrivalQueue> arrivals;
+  dds_entity_t arrived = 0;  ///< guard condition set by those listeners, on the waitset
 };
 
 DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>()) {
@@ -224,6 +326,14 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
     }
     e_->participant = check(dds_create_participant(o.domain, participant_qos.get(), nullptr), "create_participant");
     e_->waitset = check(dds_create_waitset(e_->participant), "create_waitset");
+    // Real-time outputs are stamped on arrival (ArrivalQueue); the queues exist before their
+    // listeners can run, and never move.
+    const bool stamp_arrivals = o.realtime_outputs && o.read[static_cast<int>(Channel::kOutput)];
+    if (stamp_arrivals) {
+      e_->arrivals = std::vector<ArrivalQueue>(o.output_subscriptions.size());
+      e_->arrived = check(dds_create_guardcondition(e_->participant), "create_guardcondition");
+      check(dds_waitset_attach(e_->waitset, e_->arrived, static_cast<int>(Channel::kOutput)), "waitset_attach");
+    }
     const std::string prefix = "tasksync_" + o.run_id + "_";
     auto topic_named = [&](const std::string& name) {
       topic_in_setup = prefix + name;
@@ -246,10 +356,19 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
         names.push_back(channel_name(c));
       }
       for (const std::string& name : names) {
-        const dds_entity_t reader =
-            check(dds_create_reader(e_->participant, topic_named(name), channel_qos(c, o, true).get(), nullptr),
-                  "create_reader");
+        const bool listened = output && stamp_arrivals;
+        Listener listener(nullptr, &dds_delete_listener);
+        if (listened) {
+          ArrivalQueue& queue = e_->arrivals[e_->readers[c].size()];
+          queue.set_wake(e_->arrived);
+          listener.reset(dds_create_listener(&queue));
+          dds_lset_data_available(listener.get(), &ArrivalQueue::on_data_available);
+        }
+        const dds_entity_t reader = check(
+            dds_create_reader(e_->participant, topic_named(name), channel_qos(c, o, true).get(), listener.get()),
+            "create_reader");
         e_->readers[c].push_back(reader);
+        if (listened) continue;  // its listener empties it, and sets e_->arrived instead
         const dds_entity_t condition = check(dds_create_readcondition(reader, DDS_ANY_STATE), "create_readcondition");
         check(dds_waitset_attach(e_->waitset, condition, c), "waitset_attach");
       }
@@ -304,27 +423,32 @@ void DdsTransport::flush() {
 }
 
 int DdsTransport::take(Channel channel, Sink& sink) {
-  auto& pending = e_->pending[static_cast<int>(channel)];
   int total = 0;
+  if (channel == Channel::kOutput && !e_->arrivals.empty()) {
+    for (ArrivalQueue& queue : e_->arrivals) total += queue.hand_over(sink);
+    return total;
+  }
+  auto& pending = e_->pending[static_cast<int>(channel)];
   while (!pending.empty()) {
     const Entities::Message message = std::move(pending.front());
     pending.pop_front();  // first: the message a sink throws on counts as taken
-    sink.on_message(message.key, message.bytes);
+    sink.on_message(message.key, message.bytes, message.taken_ns);
     ++total;
   }
   for (const dds_entity_t reader : e_->readers[static_cast<int>(channel)]) {
     for (bool full = true; full;) {
       Loan loan(reader);
+      const std::int64_t taken_ns = realtime_ns();  // what arrived is stamped when taken
       full = loan.size() == Loan::kBatch;
       for (int i = 0; i < loan.size(); ++i) {
         if (!loan[i]) continue;
         try {
-          sink.on_message(loan[i]->key, {loan[i]->payload._buffer, loan[i]->payload._length});
+          sink.on_message(loan[i]->key, {loan[i]->payload._buffer, loan[i]->payload._length}, taken_ns);
         } catch (...) {
           // DDS holds these no more: keep them for the next take(), as the in-memory bus does.
           for (int rest = i + 1; rest < loan.size(); ++rest) {
             if (const tasksync_Envelope* m = loan[rest]) {
-              pending.push_back({m->key, {m->payload._buffer, m->payload._buffer + m->payload._length}});
+              pending.push_back({m->key, {m->payload._buffer, m->payload._buffer + m->payload._length}, taken_ns});
             }
           }
           throw;
@@ -340,6 +464,8 @@ int DdsTransport::take(Channel channel, Sink& sink) {
 void DdsTransport::wait(std::chrono::milliseconds timeout) {
   dds_attach_t triggered[kChannelCount];
   check(dds_waitset_wait(e_->waitset, triggered, kChannelCount, DDS_MSECS(timeout.count())), "waitset_wait");
+  // After waking: an arrival from now on sets it again, one before was filed for the caller's take.
+  if (e_->arrived > 0) check(dds_set_guardcondition(e_->arrived, false), "set_guardcondition");
 }
 
 int DdsTransport::matched_readers(Channel channel) const {
@@ -371,6 +497,7 @@ SenderStatus DdsTransport::sender_status(std::size_t subscription) {
   dds_requested_deadline_missed_status_t deadline;
   check(dds_get_requested_deadline_missed_status(reader, &deadline), "get_requested_deadline_missed_status");
   s.deadline_missed = static_cast<long>(deadline.total_count);
+  if (!e_->arrivals.empty()) s.arrivals_overflowed = e_->arrivals[subscription].overflowed();
   return s;
 }
 

@@ -31,9 +31,10 @@ bool MemoryTransport::reads(Channel channel, std::uint32_t key) const {
 }
 
 bool MemoryTransport::publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) {
+  const std::int64_t arrival_ns = bus_.clock_();  // delivery is immediate: publish is arrival
   for (MemoryTransport* endpoint : bus_.endpoints_) {
     if (!endpoint->reads(channel, key)) continue;
-    endpoint->inbox_[static_cast<int>(channel)].push_back({key, {bytes.begin(), bytes.end()}});
+    endpoint->inbox_[static_cast<int>(channel)].push_back({key, {bytes.begin(), bytes.end()}, arrival_ns});
   }
   return true;
 }
@@ -45,7 +46,7 @@ int MemoryTransport::take(Channel channel, Sink& sink) {
   while (!inbox.empty()) {
     const Message message = std::move(inbox.front());
     inbox.pop_front();
-    sink.on_message(message.key, message.bytes);
+    sink.on_message(message.key, message.bytes, message.arrival_ns);
     ++count;
   }
   return count;

@@ -22,7 +22,7 @@ namespace tasksync {
 class ReadySink final : public transport::Sink {
  public:
   ReadySink(const Scenario& scenario, const std::string& run_id, bool realtime);
-  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override;
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override;
   /// The ids of the agents not ready, comma separated; empty when all are.
   std::string missing() const;
 

@@ -41,12 +41,12 @@ class OutputValidator {
   /// @param log where drops are logged, at a limited rate; nullptr: counted only
   OutputValidator(const Scenario& scenario, AgentNode& node, std::FILE* log = stderr);
 
-  /// Checks one message received with envelope key `key` and taken at `taken_ns`
-  /// (CLOCK_REALTIME). Accepted: the sample is filed on its link (AgentNode::receive) with its
-  /// publish-to-take latency, and sample() holds it as decoded. Dropped: counted on its link
+  /// Checks one message received with envelope key `key` that arrived at `arrival_ns`
+  /// (CLOCK_REALTIME, the transport's arrival stamp). Accepted: the sample is filed on its link
+  /// (AgentNode::receive) with its publish-to-arrival latency, and sample() holds it as decoded. Dropped: counted on its link
   /// (IncomingLink::reject), or as unattributed when the key names no in-neighbour, and maybe
   /// logged.
-  OutputVerdict admit(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t taken_ns);
+  OutputVerdict admit(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns);
 
   /// The sample accepted last, and the wall stamp it carried.
   const OutputSample& sample() const { return sample_; }

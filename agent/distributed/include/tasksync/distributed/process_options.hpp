@@ -44,8 +44,9 @@ inline constexpr double kParticipantLease = 5.0;
 transport::DdsOptions dds_options(const ProcessOptions& options, std::array<bool, transport::kChannelCount> write,
                                   std::array<bool, transport::kChannelCount> read);
 
-/// Nanoseconds on CLOCK_REALTIME (cross-host stamps) and CLOCK_MONOTONIC (deadlines).
-std::int64_t realtime_ns();
+/// Nanoseconds on CLOCK_REALTIME (cross-host stamps, the transport's arrival stamps) and
+/// CLOCK_MONOTONIC (deadlines).
+using transport::realtime_ns;
 std::int64_t monotonic_ns();
 
 }  // namespace tasksync

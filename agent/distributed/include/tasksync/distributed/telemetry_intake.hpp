@@ -24,7 +24,7 @@ class TelemetryIntake final : public transport::Sink {
   TelemetryIntake(const Scenario& scenario, bool realtime, StepAligner::Record record);
 
   /// A batch of steps or a final report, heard now; what does not parse or fit is counted.
-  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override;
+  void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override;
   /// One decoded step of a known agent, heard at `now`.
   void file(const StepTelemetry& step, StepAligner::SteadyClock::time_point now);
   /// One agent's final report, heard at `now`; one of an unknown agent is counted as invalid.

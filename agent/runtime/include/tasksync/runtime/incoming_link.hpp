@@ -65,7 +65,7 @@ class IncomingLink {
   /// A message on this link that input validation dropped.
   void reject(SampleReject reason) { result_.invalid.add(reason); }
   const RejectCounts<SampleReject>& rejected() const { return result_.invalid; }
-  /// Publish-to-take latency of one accepted sample (agent processes only) [s].
+  /// Publish-to-arrival latency of one accepted sample (agent processes only) [s].
   void add_latency(double seconds) { latency_.add(seconds); }
   /// DDS liveliness of the sender (real-time agent processes; always alive in process): evidence
   /// for LinkHealth at the next step.
@@ -121,7 +121,7 @@ class IncomingLink {
   netem::MaxRate rate_;               ///< dT^/dt
   netem::DelayStatistics delay_;      ///< release - send of every released sample
   netem::DelayStatistics effective_;  ///< T^ at every control step
-  netem::DelayStatistics latency_;    ///< publish -> take
+  netem::DelayStatistics latency_;    ///< publish -> arrival
   LinkResult result_;                 ///< counts and rates kept as they happen
 };
 

@@ -25,8 +25,10 @@ struct LinkResult {
 
   /// Release - send of every released sample [s]; negative: no sample.
   double delay_p50 = -1, delay_p99 = -1, delay_max = -1;
-  /// Transport latency publish -> take [s], receiver's clock minus sender's (a clock offset can
-  /// make it negative); NaN: not measured (in process, or no report from the receiver).
+  /// Transport latency publish -> arrival [s] (arrival: the transport's stamp, in real time when
+  /// DDS delivered the sample, not when the agent's step took it), receiver's clock minus
+  /// sender's (a clock offset can make it negative); NaN: not measured (in process, or no
+  /// report from the receiver).
   double latency_p50 = NAN, latency_p99 = NAN, latency_max = NAN;
   /// T^, the age of what the sync law used [s], and its largest rate dT^/dt (eq. 22 asks < 1).
   double effective_p50 = -1, effective_max = -1, effective_rate_max = 0;
@@ -44,6 +46,10 @@ struct LinkResult {
   struct Dds {
     long deadline_missed = 0;  ///< requested-deadline-missed events
     long liveliness_lost = 0;  ///< alive -> not-alive transitions
+    /// Samples that arrived but were pushed out of the transport's arrival queue (64 per
+    /// sender) before the agent took them: nonzero only where its loop stalled, or it took no
+    /// outputs yet (joining a running group).
+    long arrivals_overflowed = 0;
   };
   std::optional<Dds> dds;
 };

@@ -1,8 +1,8 @@
 #pragma once
 // In-process transport for unit tests: every MemoryTransport on one MemoryBus sees what the
 // others publish (and what it publishes itself, as a DDS reader of its own participant does), in
-// order, with nothing lost. Like the DDS transport, an endpoint may read only some senders'
-// outputs. A test plays the rest of a group through the bus's peers hook, run whenever an
+// order, with nothing lost, each message stamped on arrival when it is published. Like the DDS
+// transport, an endpoint may read only some senders' outputs. A test plays the rest of a group through the bus's peers hook, run whenever an
 // endpoint takes or waits, so a process under test and its stand-in peers share one thread.
 
 #include <cstdint>
@@ -26,12 +26,15 @@ class MemoryBus {
   /// What the rest of the group does while an endpoint takes or waits; not re-entered when the
   /// hook itself takes or waits.
   void set_peers(std::function<void()> peers) { peers_ = std::move(peers); }
+  /// The clock messages are stamped with on arrival [ns]; realtime_ns() unless a test sets its own.
+  void set_clock(std::function<std::int64_t()> clock) { clock_ = std::move(clock); }
 
  private:
   friend class MemoryTransport;
   void run_peers();
   std::vector<MemoryTransport*> endpoints_;
   std::function<void()> peers_;
+  std::function<std::int64_t()> clock_ = realtime_ns;
   bool in_peers_ = false;
 };
 
@@ -56,6 +59,7 @@ class MemoryTransport final : public Transport {
   struct Message {
     std::uint32_t key;
     std::vector<std::uint8_t> bytes;
+    std::int64_t arrival_ns;
   };
   bool reads(Channel channel, std::uint32_t key) const;
 

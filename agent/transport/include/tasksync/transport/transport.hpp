@@ -3,6 +3,8 @@
 // coordinator see only this interface; DDS lives behind it (dds_transport.hpp), and an in-memory
 // bus serves unit tests (memory_transport.hpp).
 
+#include <time.h>
+
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -22,13 +24,27 @@ struct SenderStatus {
   bool alive = true;          ///< a matched writer of the sender asserts its liveliness
   long deadline_missed = 0;   ///< requested-deadline-missed events so far
   long liveliness_lost = 0;   ///< alive -> not-alive transitions so far
+  /// Samples that arrived and were pushed out of the transport's arrival queue, oldest first,
+  /// before a take() handed them over (real-time outputs over DDS: kRealtimeOutputDepth per sender).
+  long arrivals_overflowed = 0;
 };
+
+/// Nanoseconds on CLOCK_REALTIME: the clock of arrival stamps, and of the senders' publish stamps
+/// they are compared with.
+inline std::int64_t realtime_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
 
 /// Receives the messages of one take() call.
 class Sink {
  public:
   virtual ~Sink() = default;
-  virtual void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) = 0;
+  /// @param arrival_ns when this process received the message [CLOCK_REALTIME ns]: the moment it
+  ///        arrived where the transport stamps arrivals (real-time outputs over DDS: a listener;
+  ///        the in-memory bus: publish), else when take() took it from the middleware.
+  virtual void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) = 0;
 };
 
 class Transport {
@@ -41,9 +57,12 @@ class Transport {
   virtual bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) = 0;
   /// Sends what publish() may have held back (write batching); a no-op when nothing is held.
   virtual void flush() = 0;
-  /// Hands every message received on `channel` since the last call to `sink`; returns the count.
-  /// An exception from `sink` passes through: the message it threw on counts as taken, and the
-  /// messages after it are handed over by the next take(), in order.
+  /// Hands every message received on `channel` since the last call to `sink`, each with its
+  /// arrival stamp, in order per sender; returns the count. Never waits for a lock the receiving
+  /// side holds: what arrives while take() runs may be handed over by the next take(). Does not
+  /// allocate on a real-time output channel once warm. An exception from `sink` passes through:
+  /// the message it threw on counts as taken, and the messages after it are handed over by the
+  /// next take(), in order.
   virtual int take(Channel channel, Sink& sink) = 0;
   /// Blocks until a message may be waiting on a read channel, or until `timeout`.
   virtual void wait(std::chrono::milliseconds timeout) = 0;
