@@ -394,6 +394,13 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
 }
 
 DdsTransport::~DdsTransport() {
+  // Listened readers first: deleting one waits for its listener, so none runs once the guard
+  // condition it sets is gone with the participant.
+  if (!e_->arrivals.empty()) {
+    for (const dds_entity_t reader : e_->readers[static_cast<int>(Channel::kOutput)]) {
+      report(dds_delete(reader), "delete reader");
+    }
+  }
   report(dds_delete(e_->participant), "delete participant");  // deletes every child entity
   if (e_->domain > 0) report(dds_delete(e_->domain), "delete domain");
 }
