@@ -7,10 +7,13 @@
 #
 # Environment: BUILD_DIR (default build/), RUNS (virtual-clock runs of the 4-agent scenario,
 # default 5), RING_RUNS (runs per ring size and command, default 3), RING_SIZES (default
-# "8 16 32"), RT_RUNS (20 s real-time runs, default 3), DDSPERF_SECONDS (default 10), SECTIONS
-# (any of "netem virtual ring realtime", default all; the latency section needs "realtime").
-# Every DDS process stays on loopback: tasksync uses its built-in loopback config, ddsperf gets
-# CYCLONEDDS_URI=deploy/cyclonedds/loopback.xml. Heavy parts run one at a time.
+# "8 16 32"), RT_RUNS (20 s real-time runs, default 3), DDSPERF_SECONDS (ddsperf's ping beside
+# each real-time run, default 22), RT_DOMAIN (DDS domain of the real-time runs, default 0; ddsperf
+# uses the next one), RT_DDS_CONFIG (the Cyclone XML file of the real-time runs and their ddsperf,
+# default deploy/cyclonedds/loopback.xml), SECTIONS (any of "netem virtual ring realtime",
+# default all).
+# Every DDS process stays on loopback: tasksync uses its built-in loopback config (the real-time
+# runs: RT_DDS_CONFIG, given to ddsperf too as CYCLONEDDS_URI). Heavy parts run one at a time.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/runs/bench/distributed}
@@ -22,7 +25,9 @@ runs=${RUNS:-5}
 ring_runs=${RING_RUNS:-3}
 ring_sizes=${RING_SIZES:-8 16 32}
 rt_runs=${RT_RUNS:-3}
-ddsperf_seconds=${DDSPERF_SECONDS:-10}
+ddsperf_seconds=${DDSPERF_SECONDS:-22}
+rt_domain=${RT_DOMAIN:-0}
+rt_config=$(realpath "${RT_DDS_CONFIG:-$root/deploy/cyclonedds/loopback.xml}")
 sections=${SECTIONS:-netem virtual ring realtime}
 mkdir -p "$out"
 want() { case " $sections " in *" $1 "*) return 0 ;; *) return 1 ;; esac; }
@@ -181,14 +186,27 @@ if want ring; then
 fi
 
 # ---- 4. real-time clock: loop lateness; 5. exchange latency against ddsperf ------------------
+# Each real-time run has ddsperf ping/pong beside it, on the same host at the same time with the
+# same loopback config (the next DDS domain, so neither discovers the other): both latencies are
+# measured under the same load. ddsperf runs 2 s longer than the 20 s of stepping, to cover the
+# run's start-up; its first report (discovery, warm-up) is skipped.
 if want realtime; then
   echo
-  echo "== tasksync run $(basename "$scenario") --clock realtime (20 s), $rt_runs runs"
+  echo "== tasksync run $(basename "$scenario") --clock realtime (20 s), $rt_runs runs," \
+    "each beside ddsperf ping/pong (64 B at 1 kHz, domain $((rt_domain + 1)))"
+  echo "DDS config of tasksync and ddsperf: $rt_config"
+  ddsperf_config=file://$rt_config
   for i in $(seq "$rt_runs"); do
-    "$tasksync" run "$scenario" --clock realtime --out "$out/rt-$i" >/dev/null
+    CYCLONEDDS_URI=$ddsperf_config ddsperf -i $((rt_domain + 1)) -D $((ddsperf_seconds + 3)) pong >"$out/ddsperf-pong-$i.txt" 2>&1 &
+    pong=$!
+    CYCLONEDDS_URI=$ddsperf_config ddsperf -i $((rt_domain + 1)) -D "$ddsperf_seconds" ping 1000Hz size 64 >"$out/ddsperf-ping-$i.txt" 2>&1 &
+    ping=$!
+    "$tasksync" run "$scenario" --clock realtime --domain "$rt_domain" --dds-config "$rt_config" --out "$out/rt-$i" >/dev/null
+    wait "$ping" || true
+    wait "$pong" || true
   done
   python3 - "$out" "$rt_runs" <<'PY' | tee "$out/realtime.txt"
-import json, sys
+import json, re, statistics, sys
 out, runs = sys.argv[1], int(sys.argv[2])
 worst_p99, worst_miss = 0.0, 0.0
 print(f"{'run':>3} {'agent':>5} {'p50_us':>8} {'p99_us':>8} {'max_us':>8} {'misses':>7} {'miss_%':>7} fifo")
@@ -202,43 +220,38 @@ for i in range(1, runs + 1):
               f"{l['lateness_max'] * 1e6:8.1f} {l['deadline_misses']:7d} {miss:7.3f} {l['sched_fifo']}")
     for k in s["links"]:
         lat.setdefault(f"{k['from']}->{k['to']}", []).append(
-            (k["network_latency_p50"], k["network_latency_p99"], k["network_latency_max"]))
+            (k["network_latency_p50"], k["network_latency_p99"], k["network_latency_max"], k["dds_arrivals_overflowed"]))
 print(f"target: loop lateness p99 <= 200 us (every agent, every run): worst {worst_p99 * 1e6:.1f} us, "
       f"{'met' if worst_p99 <= 200e-6 else 'NOT met'}")
 print(f"target: deadline misses <= 0.1 %: worst {worst_miss:.3f} %, {'met' if worst_miss <= 0.1 else 'NOT met'}")
 print()
-print("network latency (publish -> take, includes the wait for the receiver's next 1 ms take), per link:")
-print(f"{'link':>6} {'p50_us (runs)':>28} {'p99_us (runs)':>28} {'max_us':>8}")
-p50s = []
+print("one-way latency of r_i (summary.json network_latency_*: publish -> arrival at the receiver), per link:")
+print(f"{'link':>6} {'p50_us (runs)':>28} {'p99_us (runs)':>28} {'max_us':>8} {'overflowed':>10}")
 for link, v in sorted(lat.items()):
-    p50s += [x[0] for x in v]
     print(f"{link:>6} {' '.join(f'{x[0] * 1e6:8.1f}' for x in v):>28} "
-          f"{' '.join(f'{x[1] * 1e6:8.1f}' for x in v):>28} {max(x[2] for x in v) * 1e6:8.1f}")
-p50s.sort()
-print(f"median over links and runs of network_latency_p50: {p50s[len(p50s) // 2] * 1e6:.1f} us")
-with open(f"{out}/latency_p50_us.txt", "w") as f:
-    f.write(f"{p50s[len(p50s) // 2] * 1e6:.3f}\n")
+          f"{' '.join(f'{x[1] * 1e6:8.1f}' for x in v):>28} {max(x[2] for x in v) * 1e6:8.1f} {sum(x[3] for x in v):10d}")
+# ddsperf prints round-trip percentiles once a second; one way = round trip / 2, the median of
+# the per-second values after the first.
+def ddsperf(i, pct):
+    text = open(f"{out}/ddsperf-ping-{i}.txt").read()
+    return [float(v) for v in re.findall(rf" {pct}% ([0-9.]+)us", text)][1:]
+print()
+print(f"{'run':>3} {'tasksync p50_us':>15} {'p99_us':>8} {'ddsperf rtt p50_us':>18} {'p99_us':>8} "
+      f"{'one-way p50_us':>14} {'ratio':>6}  (tasksync: median over links; ddsperf: over its 1 s reports)")
+ours50, ours99, theirs = [], [], []
+for i in range(1, runs + 1):
+    p50 = statistics.median(v[i - 1][0] for v in lat.values()) * 1e6
+    p99 = statistics.median(v[i - 1][1] for v in lat.values()) * 1e6
+    rtt50, rtt99 = ddsperf(i, 50), ddsperf(i, 99)
+    one_way = statistics.median(rtt50) / 2 if rtt50 else float("nan")
+    ours50.append(p50); ours99.append(p99); theirs.append(one_way)
+    print(f"{i:>3} {p50:15.1f} {p99:8.1f} {statistics.median(rtt50) if rtt50 else float('nan'):18.1f} "
+          f"{statistics.median(rtt99) if rtt99 else float('nan'):8.1f} {one_way:14.1f} {p50 / one_way:6.2f}")
+all_p50 = statistics.median(x[0] for v in lat.values() for x in v) * 1e6
+one_way = statistics.median(theirs)
+print(f"median over links and runs: tasksync p50 {all_p50:.1f} us, p99 {statistics.median(x[1] for v in lat.values() for x in v) * 1e6:.1f} us; "
+      f"ddsperf one-way p50 (median over runs) {one_way:.1f} us: {all_p50 / one_way:.2f} x")
+print(f"target: tasksync one-way p50 <= 1.5 x ddsperf one-way p50, measured in the same run: "
+      f"{'met' if all_p50 <= 1.5 * one_way else 'NOT met'}")
 PY
-
-  echo
-  echo "== ddsperf ping/pong, 64-byte samples at 1 kHz, loopback config, ${ddsperf_seconds} s"
-  export CYCLONEDDS_URI=file://$root/deploy/cyclonedds/loopback.xml
-  ddsperf -D $((ddsperf_seconds + 2)) pong >"$out/ddsperf-pong.txt" 2>&1 &
-  pong=$!
-  sleep 1
-  ddsperf -D "$ddsperf_seconds" ping 1000Hz size 64 >"$out/ddsperf-ping.txt" 2>&1 || true
-  wait "$pong" || true
-  unset CYCLONEDDS_URI
-  # ddsperf prints the round-trip time once a second; one-way = round trip / 2. Median over the
-  # one-second reports, skipping the first (discovery and warm-up).
-  grep -o ' 50% [0-9.]*us' "$out/ddsperf-ping.txt" | tail -n +2 | sed 's/ 50% //; s/us//' >"$out/ddsperf_rtt_p50_us.txt"
-  grep -o ' 99% [0-9.]*us' "$out/ddsperf-ping.txt" | tail -n +2 | sed 's/ 99% //; s/us//' >"$out/ddsperf_rtt_p99_us.txt"
-  rtt50=$(median <"$out/ddsperf_rtt_p50_us.txt")
-  rtt99=$(median <"$out/ddsperf_rtt_p99_us.txt")
-  one_way=$(awk -v r="$rtt50" 'BEGIN { printf "%.1f", r / 2 }')
-  ours=$(cat "$out/latency_p50_us.txt")
-  echo "ddsperf round trip p50 $rtt50 us, p99 $rtt99 us (medians of the 1 s reports) -> one way p50 ~$one_way us"
-  echo "tasksync network_latency_p50 (realtime runs above): $ours us = $(awk -v a="$ours" -v b="$one_way" 'BEGIN { printf "%.1f", a / b }') x ddsperf one-way"
-  echo "target: our p50 within 2x of ddsperf's one-way p50: $(awk -v a="$ours" -v b="$one_way" 'BEGIN { print (a <= 2 * b) ? "met" : "NOT met" }')" \
-    "(ours includes the wait until the receiver's next 1 ms take)"
 fi
