@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "tasksync/distributed/agent_process.hpp"
 #include "tasksync/distributed/coordinator.hpp"
@@ -72,14 +73,46 @@ void print_summary(const nlohmann::json& summary, const std::filesystem::path& o
   std::printf("outputs: %s/summary.json, %s/timeseries.csv\n", out.c_str(), out.c_str());
 }
 
-int check(const std::string& file, const std::vector<std::string>& overrides) {
+/// `check --json`: the resolved agents and links and the graph's facts (contract: docs/scenarios.md).
+nlohmann::ordered_json check_json(const tasksync::Scenario& s, const tasksync::CommunicationGraph& graph) {
+  nlohmann::ordered_json agents = nlohmann::ordered_json::array(), links = nlohmann::ordered_json::array();
+  for (const tasksync::AgentSpec& a : s.agents) {
+    agents.push_back({{"id", a.id}, {"plant", a.plant.type_name()}, {"dof", a.plant.dof()}});
+  }
+  for (const tasksync::LinkSpec& l : s.links) links.push_back({{"from", s.agents[l.from].id}, {"to", s.agents[l.to].id}});
+  const std::optional<int> diameter = graph.diameter();
+  return {{"name", s.name},
+          {"file", s.file},
+          {"agents", agents},
+          {"links", links},
+          {"balanced", graph.balanced()},
+          {"strongly_connected", graph.strongly_connected()},
+          {"lambda2", graph.algebraic_connectivity()},
+          {"diameter", diameter ? nlohmann::ordered_json(*diameter) : nlohmann::ordered_json(nullptr)},
+          {"law", tasksync::to_string(s.law)},
+          {"duration", s.duration},
+          {"dt", s.dt}};
+}
+
+int check(const std::string& file, const std::vector<std::string>& overrides, bool json) {
   const tasksync::Scenario s = tasksync::load_scenario(file, overrides);
+  if (!s.security_dir.empty()) tasksync::check_security_material(s);
+  const tasksync::CommunicationGraph graph = s.graph();
+  if (json) {
+    for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    std::printf("%s\n", check_json(s, graph).dump(2).c_str());
+    return 0;
+  }
   std::printf("%s: ok: scenario '%s', %zu agents, %zu directed links, law %s, %ld steps of %g s\n",
               file.c_str(), s.name.c_str(), s.agents.size(), s.links.size(),
               tasksync::to_string(s.law).c_str(), s.steps(), s.dt);
   std::printf("  agent ids:");  // deploy/netns/lan.sh places the agents by these
   for (const tasksync::AgentSpec& a : s.agents) std::printf(" %d", a.id);
   std::printf("\n");
+  const std::optional<int> diameter = graph.diameter();
+  std::printf("  graph: %sbalanced, %sstrongly connected, lambda2 %.6g, diameter %s\n", graph.balanced() ? "" : "not ",
+              graph.strongly_connected() ? "" : "not ", graph.algebraic_connectivity(),
+              diameter ? std::to_string(*diameter).c_str() : "- (not strongly connected)");
   for (const tasksync::LinkSpec& l : s.links) {
     std::printf("  link %d->%d: delay in [%.3f, %.3f] s, mean %.3f s, max dT/dt %.3f, d %.3f", s.agents[l.from].id,
                 s.agents[l.to].id, l.delay().lower_bound(), l.delay().upper_bound(), l.delay().mean(),
@@ -95,7 +128,6 @@ int check(const std::string& file, const std::vector<std::string>& overrides) {
     std::printf("\n");
   }
   if (!s.security_dir.empty()) {
-    tasksync::check_security_material(s);
     std::printf("  DDS Security: on, material %s (coordinator and every agent checked)\n", s.security_dir.c_str());
   }
   for (const std::string& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
@@ -186,9 +218,11 @@ int main(int argc, char** argv) {
   sim->add_option("--out", out, "output directory (default runs/<scenario name>)");
   sim->add_option("--set", overrides, "override a scenario key: key.path=value (repeatable)");
 
-  CLI::App* chk = app.add_subcommand("check", "validate a scenario and print its links");
+  bool check_as_json = false;
+  CLI::App* chk = app.add_subcommand("check", "validate a scenario and print its agents, links and graph");
   chk->add_option("scenario", scenario, "scenario YAML file")->required();
   chk->add_option("--set", overrides, "override a scenario key: key.path=value (repeatable)");
+  chk->add_flag("--json", check_as_json, "print one JSON object (agents, links, graph facts) instead");
 
   std::vector<std::string> report_dirs;
   CLI::App* rep = app.add_subcommand("report", "figures and index.html of a run; a second run overlays its errors");
@@ -240,7 +274,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) return simulate(scenario, overrides, out);
-    if (*chk) return check(scenario, overrides);
+    if (*chk) return check(scenario, overrides, check_as_json);
     if (*rep) return report(report_dirs);
     process.clock = clock == "realtime" ? tasksync::Clock::kRealtime : tasksync::Clock::kVirtual;
     process.timeout = std::chrono::seconds(timeout_s);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "runtime/run_helpers.hpp"
@@ -16,13 +17,46 @@ TEST(Cli, CheckAcceptsShippedScenario) {
   const auto r = run_tasksync("check " + scenario_path("paper-sim-delay25.yaml"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("max dT/dt 0.250"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("graph: balanced, strongly connected, lambda2 2, diameter 2"), std::string::npos) << r.output;
+}
+
+// The contract of docs/scenarios.md, "check --json", on the paper's ring 1-2-3-4-1.
+TEST(Cli, CheckJsonListsAgentsLinksAndGraphFacts) {
+  const auto r = run_tasksync("check " + scenario_path("paper-sim-delay25.yaml") + " --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["name"], "paper-sim-delay25");
+  EXPECT_EQ(j["file"], scenario_path("paper-sim-delay25.yaml"));
+  ASSERT_EQ(j["agents"].size(), 4u);
+  const std::vector<int> dofs{3, 2, 2, 3};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(j["agents"][i]["id"], i + 1);
+    EXPECT_EQ(j["agents"][i]["plant"], "planar_arm");
+    EXPECT_EQ(j["agents"][i]["dof"], dofs[i]);
+  }
+  // `between: [a, b]` gives a -> b, then b -> a, in file order.
+  const std::vector<std::pair<int, int>> expected{{1, 2}, {2, 1}, {2, 3}, {3, 2}, {3, 4}, {4, 3}, {4, 1}, {1, 4}};
+  ASSERT_EQ(j["links"].size(), expected.size());
+  for (size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(j["links"][k]["from"], expected[k].first) << k;
+    EXPECT_EQ(j["links"][k]["to"], expected[k].second) << k;
+  }
+  EXPECT_EQ(j["balanced"], true);
+  EXPECT_EQ(j["strongly_connected"], true);
+  EXPECT_NEAR(j["lambda2"].get<double>(), 2.0 - 2.0 * std::cos(2.0 * M_PI / 4), 1e-9);  // undirected C_4
+  EXPECT_EQ(j["diameter"], 2);
+  EXPECT_EQ(j["law"], "eq25");
+  EXPECT_EQ(j["duration"], 20.0);
+  EXPECT_EQ(j["dt"], 0.001);
 }
 
 TEST(Cli, BadInputExitsWithTwoAndNamesTheField) {
-  auto r = run_tasksync("check " + scenario_path("paper-sim-delay25.yaml") + " --set sync.d=0.95");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("eq. 24"), std::string::npos) << r.output;
-  r = run_tasksync("sim /nonexistent/scenario.yaml");
+  for (const char* json : {"", " --json"}) {
+    const auto r = run_tasksync("check " + scenario_path("paper-sim-delay25.yaml") + json + " --set sync.d=0.95");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("eq. 24"), std::string::npos) << r.output;
+  }
+  auto r = run_tasksync("sim /nonexistent/scenario.yaml");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("cannot read"), std::string::npos) << r.output;
   r = run_tasksync("frobnicate");

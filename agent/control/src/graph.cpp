@@ -1,6 +1,8 @@
 #include "tasksync/control/graph.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <deque>
 #include <set>
 #include <stdexcept>
 
@@ -74,6 +76,44 @@ std::optional<std::string> CommunicationGraph::connectivity_violation() const {
     }
   }
   return std::nullopt;
+}
+
+double CommunicationGraph::algebraic_connectivity() const {
+  if (n_ < 2) return 0.0;
+  Eigen::MatrixXd laplacian = Eigen::MatrixXd::Zero(n_, n_);  // L = D_in - A
+  for (const DirectedLink& l : links_) {
+    laplacian(l.to, l.to) += 1.0;
+    laplacian(l.to, l.from) -= 1.0;
+  }
+  const Eigen::MatrixXd symmetrized = 0.5 * (laplacian + laplacian.transpose());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetrized, Eigen::EigenvaluesOnly);
+  return solver.eigenvalues()[1];  // ascending
+}
+
+std::optional<int> CommunicationGraph::diameter() const {
+  std::vector<std::vector<int>> successors(n_);
+  for (const DirectedLink& l : links_) successors[l.from].push_back(l.to);
+  int longest = 0;
+  for (int source = 0; source < n_; ++source) {
+    std::vector<int> hops(n_, -1);
+    hops[source] = 0;
+    std::deque<int> queue{source};
+    while (!queue.empty()) {
+      const int at = queue.front();
+      queue.pop_front();
+      for (const int next : successors[at]) {
+        if (hops[next] < 0) {
+          hops[next] = hops[at] + 1;
+          queue.push_back(next);
+        }
+      }
+    }
+    for (const int h : hops) {
+      if (h < 0) return std::nullopt;
+      longest = std::max(longest, h);
+    }
+  }
+  return longest;
 }
 
 }  // namespace tasksync

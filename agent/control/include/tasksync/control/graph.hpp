@@ -33,6 +33,17 @@ class CommunicationGraph {
   std::optional<std::string> balance_violation() const;
   /// nullopt when every agent reaches every other along links, else which one is unreachable.
   std::optional<std::string> connectivity_violation() const;
+  bool balanced() const { return !balance_violation(); }
+  bool strongly_connected() const { return !connectivity_violation(); }
+
+  /// Algebraic connectivity: the second-smallest eigenvalue of the symmetrized Laplacian
+  /// (L + L^T)/2, with L = D_in - A, a_ij = 1 for each link j -> i (unit weights, d_ji not
+  /// included). An undirected ring of N has 2 - 2 cos(2 pi / N), a complete graph N, a star 1.
+  /// 0 for a single agent.
+  double algebraic_connectivity() const;
+  /// The longest shortest directed path between two agents [hops] (breadth-first search from
+  /// every agent); nullopt when the graph is not strongly connected.
+  std::optional<int> diameter() const;
 
  private:
   int n_;
