@@ -1,6 +1,7 @@
 add_library(tasksync_runtime
   src/config_node.cpp
   src/scenario.cpp
+  src/scenario_expansion.cpp
   src/plant_spec.cpp
   src/agent_core.cpp
   src/run_metrics.cpp

@@ -23,20 +23,24 @@ YAML::Node ConfigNode::load_file(const std::string& file) {
 
 namespace {
 
+/// A non-empty list whose items are all maps with an `id` (an empty list replaces, so that
+/// `agents: []` drops a base's agents).
 bool is_list_of_identified_maps(const YAML::Node& node) {
-  if (!node.IsSequence()) return false;
+  if (!node.IsSequence() || node.size() == 0) return false;
   for (const YAML::Node& item : node) {
     if (!item.IsMap() || !item["id"]) return false;
   }
   return true;
 }
 
-YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
+}  // namespace
+
+YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over) {
   if (base.IsMap() && over.IsMap()) {
     YAML::Node out = YAML::Clone(base);
     for (const auto& entry : over) {
       const std::string key = entry.first.as<std::string>();
-      out[key] = out[key] ? merge(out[key], entry.second) : YAML::Clone(entry.second);
+      out[key] = out[key] ? merge_yaml(out[key], entry.second) : YAML::Clone(entry.second);
     }
     return out;
   }
@@ -46,7 +50,7 @@ YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
       bool found = false;
       for (std::size_t i = 0; i < out.size() && !found; ++i) {
         if (out[i]["id"].Scalar() == item["id"].Scalar()) {
-          out[i] = merge(out[i], item);
+          out[i] = merge_yaml(out[i], item);
           found = true;
         }
       }
@@ -56,8 +60,6 @@ YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
   }
   return YAML::Clone(over);
 }
-
-}  // namespace
 
 YAML::Node ConfigNode::load_with_extends(const std::string& file) {
   YAML::Node node = load_file(file);
@@ -69,7 +71,7 @@ YAML::Node ConfigNode::load_with_extends(const std::string& file) {
         (std::filesystem::path(chain.back()).parent_path() / extends.Scalar()).string();
     if (chain.size() > 16) throw ConfigError(file + ": extends: chain longer than 16 files (a cycle?)");
     node.remove("extends");
-    node = merge(load_file(base_file), node);
+    node = merge_yaml(load_file(base_file), node);
     chain.push_back(base_file);
   }
   return node;

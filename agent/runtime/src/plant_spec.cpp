@@ -1,5 +1,7 @@
 #include "tasksync/runtime/plant_spec.hpp"
 
+#include <algorithm>
+
 namespace tasksync {
 
 std::string PlantSpec::type_name() const {
@@ -25,7 +27,15 @@ VecP true_parameters(const PlantSpec& spec) {
 
 bool reachable(const PlantSpec& spec, const VecX& x) {
   if (spec.type == PlantSpec::Type::kPhantomOmni) return OmniModel(spec.omni).inverse_kinematics(x).has_value();
-  return true;
+  // Unbounded revolute joints reach the annulus from |2 l_longest - sum l| out to sum l about the
+  // base; its edges are singular, so both are excluded.
+  double total = 0.0, longest = 0.0;
+  for (const PlanarLink& link : spec.links) {
+    total += link.length;
+    longest = std::max(longest, link.length);
+  }
+  const double r = x.norm();
+  return r < total && r > 2.0 * longest - total;
 }
 
 std::unique_ptr<ArmDevice> make_device(const PlantSpec& spec, const ArmModel& model,

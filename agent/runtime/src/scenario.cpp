@@ -8,6 +8,8 @@
 #include <set>
 
 #include "tasksync/runtime/config_node.hpp"
+#include "tasksync/runtime/incoming_link.hpp"
+#include "tasksync/runtime/scenario_expansion.hpp"
 
 namespace tasksync {
 namespace {
@@ -228,10 +230,10 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
 
 /// Synchronization compares every X_i with its neighbours' (eq. 17, 25), so all agents need one
 /// task space. Checked on the plants alone, before gains sized by it are read.
-void check_one_task_space(const ConfigNode& agents) {
+void check_one_task_space(const std::vector<ConfigNode>& agents) {
   std::optional<std::pair<int, PlantSpec>> first;
   int first_dim = 0;
-  for (const ConfigNode& a : agents.items()) {
+  for (const ConfigNode& a : agents) {
     const PlantSpec plant = parse_plant(a["plant"]);
     const int m = make_model(plant)->task_dim();
     if (!first) {
@@ -246,8 +248,9 @@ void check_one_task_space(const ConfigNode& agents) {
   }
 }
 
-/// The trajectory lives in the agents' task space, and every desired point must be reachable.
-void check_trajectory(const Scenario& s, const ConfigNode& root) {
+/// The trajectory lives in the agents' task space, and every desired point must be reachable. An
+/// unmodified fleet member out of reach is reported at its template (`template_of`, by id).
+void check_trajectory(const Scenario& s, const ConfigNode& root, const std::map<int, ConfigNode>& template_of) {
   const AgentSpec& first = s.agents.front();
   const int m0 = make_model(first.plant)->task_dim();
   const ConfigNode traj = root["trajectory"];
@@ -260,11 +263,16 @@ void check_trajectory(const Scenario& s, const ConfigNode& root) {
     for (double t = 0.0; t <= s.duration + 1e-12; t += 0.01) {
       const VecX xd = s.trajectory.at(t).x;
       if (!reachable(s.agents[i].plant, xd)) {
-        std::ostringstream where;
-        where << "expected a path inside agent " << s.agents[i].id << "'s workspace; Xd(" << t << " s) = ("
-              << xd.transpose() << ") m is out of reach of the " << s.agents[i].plant.type_name()
-              << " or beyond its joint ranges";
-        traj.fail(where.str());
+        std::ostringstream reach;
+        reach << "Xd(" << t << " s) = (" << xd.transpose() << ") m is out of reach of the "
+              << s.agents[i].plant.type_name() << " or beyond its joint ranges";
+        const std::string id = std::to_string(s.agents[i].id);
+        const auto tmpl = template_of.find(s.agents[i].id);
+        if (tmpl != template_of.end()) {
+          tmpl->second.fail("agent " + id + ", this template perturbed by fleet.perturb, cannot follow the path: " +
+                            reach.str());
+        }
+        traj.fail("expected a path inside agent " + id + "'s workspace; " + reach.str());
       }
     }
   }
@@ -517,18 +525,18 @@ std::optional<ConfigNode> parse_controller_defaults(const ConfigNode& root) {
   return defaults;
 }
 
-/// Fills s.agents in file order; returns each agent id's index in s.agents.
-std::map<int, int> parse_agents(const ConfigNode& agents, const std::optional<ConfigNode>& controller_defaults,
-                                Scenario& s) {
+/// Fills s.agents in scenario order; returns each agent id's index in s.agents.
+std::map<int, int> parse_agents(const ConfigNode& root, const std::vector<ConfigNode>& agents,
+                                const std::optional<ConfigNode>& controller_defaults, Scenario& s) {
   check_one_task_space(agents);
   std::map<int, int> index_of_id;
-  for (const ConfigNode& a : agents.items()) {
+  for (const ConfigNode& a : agents) {
     s.agents.push_back(parse_agent(a, controller_defaults));
     if (!index_of_id.emplace(s.agents.back().id, static_cast<int>(s.agents.size()) - 1).second) {
       a["id"].fail("agent id " + std::to_string(s.agents.back().id) + " is used twice");
     }
   }
-  if (s.agents.empty()) agents.fail("expected at least one agent");
+  if (s.agents.empty()) root["agents"].fail("expected at least one agent");
   return index_of_id;
 }
 
@@ -587,10 +595,13 @@ void add_link(const ConfigNode& entry, const LinkSpec& link, std::set<std::pair<
   s.links.push_back(link);
 }
 
-/// Fills s.links; a link without its own d takes sync.d (`default_d`).
-void parse_links(const ConfigNode& links, const std::map<int, int>& index_of_id, double default_d, Scenario& s) {
-  std::set<std::pair<int, int>> seen;
-  for (const ConfigNode& l : links.items()) {
+/// Fills s.links from link entries, generated or hand-written; a link without its own d takes
+/// sync.d (`default_d`).
+void parse_links(const std::vector<ConfigNode>& entries, const std::map<int, int>& index_of_id, double default_d,
+                 Scenario& s) {
+  std::set<std::pair<int, int>> seen;  // a hand-written link may not repeat a generated one either
+  for (const LinkSpec& l : s.links) seen.insert({l.from, l.to});
+  for (const ConfigNode& l : entries) {
     l.expect_keys({"between", "from", "to", "delay", "jitter", "loss", "duplicate", "reorder", "faults",
                    "seed", "buffer", "d"});
     const std::vector<std::pair<int, int>> directions = link_directions(l, index_of_id);
@@ -611,11 +622,30 @@ void parse_links(const ConfigNode& links, const std::map<int, int>& index_of_id,
   }
 }
 
-void check_graph(const ConfigNode& root, const CommunicationGraph& graph) {
-  if (auto why = graph.balance_violation()) root["links"].fail("the graph is not balanced: " + *why);
-  if (auto why = graph.connectivity_violation()) {
-    root["links"].fail("the graph is not strongly connected: " + *why);
+/// The key a graph-wide error names: `links` if the file writes links, else `topology`.
+ConfigNode graph_key(const ConfigNode& root) {
+  if (auto links = root.find("links"); links && !links->items().empty()) return *links;
+  if (auto topology = root.find("topology")) return *topology;
+  return root;
+}
+
+/// An agent node keeps at most kMaxIncomingLinks incoming links (AgentNode). Counted over the
+/// generated links first, so that a topology too dense for it is reported as such.
+void check_incoming_limit(const ConfigNode& key, const Scenario& s, size_t link_count) {
+  std::vector<int> incoming(s.agents.size(), 0);
+  for (size_t k = 0; k < link_count; ++k) {
+    const int to = s.links[k].to;
+    if (++incoming[to] > kMaxIncomingLinks) {
+      key.fail("agent " + std::to_string(s.agents[to].id) + " receives more than " + std::to_string(kMaxIncomingLinks) +
+               " links, the most an agent takes (kMaxIncomingLinks)");
+    }
   }
+}
+
+void check_graph(const ConfigNode& root, const CommunicationGraph& graph) {
+  const ConfigNode key = graph_key(root);
+  if (auto why = graph.balance_violation()) key.fail("the graph is not balanced: " + *why);
+  if (auto why = graph.connectivity_violation()) key.fail("the graph is not strongly connected: " + *why);
 }
 
 }  // namespace
@@ -649,7 +679,8 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   for (const std::string& assignment : overrides) apply_override(root_yaml, assignment);
   const ConfigNode root(root_yaml, file, "");
   root.expect_keys({"name", "description", "duration", "dt", "integrator", "trajectory",
-                    "controller", "sync", "agents", "links", "output", "seed", "wire", "security", "failure"});
+                    "controller", "sync", "fleet", "agents", "topology", "links", "output", "seed", "wire", "security",
+                    "failure"});
 
   // Sections are read in a fixed order: a file with several errors always reports the same one.
   Scenario s;
@@ -668,10 +699,16 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   s.trajectory = parse_trajectory(root["trajectory"]);
   const double default_d = parse_sync(root["sync"], s);
   const std::optional<ConfigNode> controller_defaults = parse_controller_defaults(root);
-  const std::map<int, int> index_of_id = parse_agents(root["agents"], controller_defaults, s);
-  check_trajectory(s, root);
+  const AgentEntries agents = expand_agents(root, s.seed);
+  const std::map<int, int> index_of_id = parse_agents(root, agents.entries, controller_defaults, s);
+  check_trajectory(s, root, agents.template_of);
 
-  if (auto links = root.find("links")) parse_links(*links, index_of_id, default_d, s);
+  if (auto topology = root.find("topology")) {
+    parse_links(expand_topology(*topology, s.agent_ids(), s.seed), index_of_id, default_d, s);
+    check_incoming_limit(*topology, s, s.links.size());
+  }
+  if (auto links = root.find("links")) parse_links(links->items(), index_of_id, default_d, s);
+  check_incoming_limit(graph_key(root), s, s.links.size());
   check_graph(root, s.graph());
   return s;
 }

@@ -31,6 +31,8 @@ class ConfigNode {
   static YAML::Node load_with_extends(const std::string& file);
 
   const std::string& path() const { return path_; }
+  const std::string& file() const { return file_; }
+  const YAML::Node& yaml() const { return node_; }
   bool has(const std::string& key) const;
   /// Required child; @throws ConfigError "missing" when absent.
   ConfigNode operator[](const std::string& key) const;
@@ -57,6 +59,10 @@ class ConfigNode {
   std::string file_;
   std::string path_;
 };
+
+/// `over` merged over `base`, as `extends` merges (maps key by key, lists of maps with an `id` item
+/// by id, anything else replaced); neither argument is modified.
+YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over);
 
 /// Applies one `--set key.path=value` override to a YAML tree; the value is parsed as YAML
 /// (`sync.Ks=0`, `agents.0.q0=[0.1, 0.2]`). Sequence items are addressed by 0-based index.

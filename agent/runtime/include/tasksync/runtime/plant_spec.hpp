@@ -33,8 +33,8 @@ std::unique_ptr<ArmModel> make_model(const PlantSpec& spec);
 std::unique_ptr<Regressor> make_regressor(const PlantSpec& spec);
 /// The plant's true Theta in its regressor's layout.
 VecP true_parameters(const PlantSpec& spec);
-/// Whether the plant can put its end effector at x [m] within its joint ranges. Planar arms are not
-/// checked (their joints are unbounded); an Omni by inverse kinematics.
+/// Whether the plant can put its end effector at x [m] within its joint ranges: a planar arm
+/// (unbounded joints) strictly inside the annulus its links sweep; an Omni by inverse kinematics.
 bool reachable(const PlantSpec& spec, const VecX& x);
 /// The device the agent's servo loop drives, starting at `initial`; `model` must outlive it.
 std::unique_ptr<ArmDevice> make_device(const PlantSpec& spec, const ArmModel& model,
