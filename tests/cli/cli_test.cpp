@@ -78,7 +78,7 @@ TEST(Cli, SimWritesOutputsAndPrintsSummary) {
 TEST(Cli, FailedRunExitsWithOne) {
   const test::TempDir dir;
   const auto r = run_tasksync("sim " + scenario_path("paper-sim-sync.yaml") +
-                              " --set 'trajectory.offset=[6.0, 6.0]' --out " + dir.path().string());
+                              " --set controller.gamma_inv=1.0 --out " + dir.path().string());
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("run failed"), std::string::npos) << r.output;
 }

@@ -170,6 +170,15 @@ TEST(Scenario, RejectsAMixOfTaskSpaces) {
                       {"trajectory.offset", "expected 3 axes", "phantom_omni moves in 3-D", "got 2"});
 }
 
+TEST(Scenario, RejectsPlanarPathsOutsideTheArmsReach) {
+  // Agent 2 reaches 1.5 + 1.4 = 2.9 m; agent 3 (1.5, 0.6) nothing closer than 1.5 - 0.6 = 0.9 m.
+  expect_config_error(scenario_path("paper-sim-sync.yaml"), {"trajectory.offset=[6.0, 6.0]"},
+                      {"trajectory", "agent 1's workspace", "out of reach of the planar_arm"});
+  expect_config_error(scenario_path("paper-sim-sync.yaml"), {"trajectory.offset=[0.5, 0.5]", "trajectory.amplitude=[0, 0]"},
+                      {"trajectory", "agent 3's workspace"});
+  EXPECT_NO_THROW(load_scenario(scenario_path("paper-sim-sync.yaml"), {"trajectory.offset=[0.7, 0.7]", "trajectory.amplitude=[0, 0]"}));
+}
+
 TEST(Scenario, RejectsOmniStatesAndPathsOutsideTheWorkspace) {
   expect_config_error(scenario_path("omni-experiment-delay25.yaml"), {"agents.0.q0=[0.1, 2.6, 0.1]"},
                       {"agents[0].q0", "joint ranges"});

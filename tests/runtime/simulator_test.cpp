@@ -131,9 +131,8 @@ TEST(Simulator, IsDeterministic) {
 
 TEST(Simulator, ReportsAFailedRunAndKeepsItsOutputs) {
   const test::TempDir dir;
-  // A path far out of every arm's reach: the arms are driven to their stretched, singular pose
-  // and the loop diverges.
-  const Scenario s = load_scenario(scenario_path("paper-sim-sync.yaml"), {"trajectory.offset=[6.0, 6.0]"});
+  // Gamma^-1 = I: the adaptation runs away within 0.02 s (paper-sim-base.yaml's CHOICE comment).
+  const Scenario s = load_scenario(scenario_path("paper-sim-sync.yaml"), {"controller.gamma_inv=1.0"});
   const SimulationResult result = run_simulation(s, dir.path());
   EXPECT_FALSE(result.ok);
   EXPECT_NE(result.error.find("agent"), std::string::npos) << result.error;
