@@ -50,6 +50,27 @@ TEST(Cli, CheckJsonListsAgentsLinksAndGraphFacts) {
   EXPECT_EQ(j["dt"], 0.001);
 }
 
+TEST(Cli, CheckJsonOfAGeneratedFleet) {
+  const auto r = run_tasksync("check " + scenario_path("fleet-ring-16.yaml") + " --json --set fleet.count=12");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["agents"].size(), 12u);
+  EXPECT_EQ(j["agents"][11]["id"], 12);
+  EXPECT_EQ(j["agents"][11]["dof"], 3);  // template 4 of 4
+  EXPECT_EQ(j["links"].size(), 24u);
+  EXPECT_NEAR(j["lambda2"].get<double>(), 2.0 - 2.0 * std::cos(2.0 * M_PI / 12), 1e-9);
+  EXPECT_EQ(j["diameter"], 6);
+}
+
+TEST(Cli, BadFleetOrTopologyExitsWithTwoNamingTheKey) {
+  for (const auto& [set, key] : {std::pair{"fleet.count=0", "fleet.count"}, std::pair{"topology.type=mesh", "topology.type"},
+                                 std::pair{"topology.type=complete --set fleet.count=18", "topology"}}) {
+    const auto r = run_tasksync("check " + scenario_path("fleet-ring-16.yaml") + " --json --set " + set);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(std::string("fleet-ring-16.yaml: ") + key), std::string::npos) << r.output;
+  }
+}
+
 TEST(Cli, BadInputExitsWithTwoAndNamesTheField) {
   for (const char* json : {"", " --json"}) {
     const auto r = run_tasksync("check " + scenario_path("paper-sim-delay25.yaml") + json + " --set sync.d=0.95");
