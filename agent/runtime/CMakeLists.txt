@@ -6,6 +6,7 @@ add_library(tasksync_runtime
   src/run_metrics.cpp
   src/reject_counts.cpp
   src/link_health.cpp
+  src/step_bounds.cpp
   src/incoming_link.cpp
   src/agent_node.cpp
   src/run_recorder.cpp

@@ -91,7 +91,9 @@ void neighbour_r(double t, VecX& r) {
 /// Shim + jitter buffer of link 1 -> 2 as AgentNode builds them (same capacities).
 struct Receiver {
   explicit Receiver(const Scenario& s, const LinkSpec& link)
-      : model(link.model), shim(2 * history_capacity(s)), buffer(*link.buffer, history_capacity(s)) {}
+      : model(link.model),
+        shim(2 * StepBounds(s, Pacing::kLockStep, link.to).history_capacity(link)),
+        buffer(*link.buffer, StepBounds(s, Pacing::kLockStep, link.to).history_capacity(link)) {}
   netem::LinkModel model;
   netem::Shim<VecX> shim;
   netem::JitterBuffer<VecX> buffer;
@@ -206,7 +208,7 @@ void BM_NodeReceiveFinish(benchmark::State& bench) {
     if (s.agents[i].id == 2) index = static_cast<int>(i);
   }
   const long steps_per_run = s.steps();
-  auto node = std::make_unique<AgentNode>(s, index);
+  auto node = std::make_unique<AgentNode>(s, index, Pacing::kLockStep);
   OutputSample own, from1, from3;
   from1.sender = 1;
   from3.sender = 3;
@@ -218,7 +220,7 @@ void BM_NodeReceiveFinish(benchmark::State& bench) {
     if (k == steps_per_run) {
       bench.PauseTiming();
       const long a = allocations();
-      node = std::make_unique<AgentNode>(s, index);
+      node = std::make_unique<AgentNode>(s, index, Pacing::kLockStep);
       k = 0;
       untimed_allocs += allocations() - a;
       bench.ResumeTiming();

@@ -36,8 +36,8 @@ const Scenario& scenario() {
 
 /// The nodes of agents 1 (receiver, index 0) and 2 (its in-neighbour, index 1) after step 0.
 struct Pair {
-  AgentNode receiver{scenario(), 0};
-  AgentNode sender{scenario(), 1};
+  AgentNode receiver{scenario(), 0, Pacing::kVirtual};
+  AgentNode sender{scenario(), 1, Pacing::kVirtual};
   OutputSample receiver_out, sender_out;
   Pair() {
     receiver.begin_step(0, receiver_out);
@@ -62,8 +62,8 @@ BENCHMARK(BM_EncodeOutput);
 /// increasing steps (a link takes each step once) within the reach of the receiver at step 0,
 /// encoded beforehand. Receiver and validator are rebuilt, untimed, when the samples run out.
 void BM_ValidateOutput(benchmark::State& bench) {
-  const long samples = static_cast<long>(history_capacity(scenario()));
   auto pair = std::make_unique<Pair>();
+  const long samples = pair->receiver.bounds().lead(1);
   wire::Codec codec;
   std::vector<std::vector<std::uint8_t>> encoded;
   for (long k = 1; k <= samples; ++k) {

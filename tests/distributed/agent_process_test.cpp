@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <numeric>
 #include <optional>
 #include <regex>
 
@@ -26,7 +27,7 @@ struct Reference {
 
   explicit Reference(const Scenario& s) {
     std::vector<std::unique_ptr<AgentNode>> nodes;
-    for (std::size_t i = 0; i < s.agents.size(); ++i) nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i)));
+    for (std::size_t i = 0; i < s.agents.size(); ++i) nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i), Pacing::kLockStep));
     outputs.assign(s.steps() + 1, std::vector<OutputSample>(nodes.size()));
     telemetry.assign(s.steps() + 1, std::vector<StepTelemetry>(nodes.size()));
     for (long k = 0; k <= s.steps(); ++k) {
@@ -64,6 +65,7 @@ class Group {
   std::optional<std::int64_t> running_start_wall_ns;
   std::vector<StepTelemetry> steps;
   std::optional<wire::AgentReport> report;
+  std::vector<int> output_batches;  ///< samples in each output message of the agent
 
  private:
   void act() {
@@ -130,14 +132,18 @@ class Group {
   void release_neighbours() {
     struct Newest final : transport::Sink {
       long step = -1;
+      std::vector<int> batches;  ///< samples per message
       void on_message(std::uint32_t, std::span<const std::uint8_t> bytes) override {
-        wire::AgentOutput m;
-        if (m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) step = std::max(step, static_cast<long>(m.step()));
+        wire::OutputBatch m;
+        ASSERT_TRUE(m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())));
+        batches.push_back(m.samples_size());
+        for (const wire::AgentOutput& sample : m.samples()) step = std::max(step, static_cast<long>(sample.step()));
       }
     } newest;
     const long due = std::min(agent_newest_, s_.steps());
     neighbours_->take(Channel::kOutput, newest);
     agent_newest_ = std::max(agent_newest_, newest.step);
+    output_batches.insert(output_batches.end(), newest.batches.begin(), newest.batches.end());
     if (due < 0) return;
     if (released_ < 0) released_ = due;  // a joining agent's group is at its step already
     for (; released_ <= due; ++released_) {
@@ -217,11 +223,41 @@ TEST(AgentProcess, VirtualClockWaitsForEachSampleAndStepsAsSim) {
   Group group(f.s, 0, f.reference, f.bus);
   AgentProcess agent(f.s, f.options, 0, *net);
   EXPECT_EQ(agent.run(), 0) << agent.report().error();
-  EXPECT_GE(group.runs, 2 * (f.s.steps() + 1));  // a take and a wait per step at least
+  EXPECT_GE(group.runs, f.s.steps() + 1);  // a take per step at least
   expect_steps_as_sim(group, f);
   ASSERT_TRUE(group.report.has_value());
   EXPECT_TRUE(group.report->ok());
   EXPECT_EQ(group.report->sent(), static_cast<std::uint64_t>(f.s.steps() + 1));
+  // Zero-delay links keep lock-step: every output goes alone, at once.
+  EXPECT_EQ(group.output_batches, std::vector<int>(f.s.steps() + 1, 1));
+}
+
+// With delays a sender holds back as many outputs as its outgoing links' smallest delay allows
+// (here 0.1 s: 99 steps, capped at kMaxOutputBatch), and publishes them before it waits and at
+// the end; its neighbours get every step, and it computes what `sim` computes.
+TEST(AgentProcess, VirtualClockBatchesOutputsAsTheDelaysAllow) {
+  Fixture f("paper-sim-delay25.yaml", {"duration=1"}, Clock::kVirtual);
+  // The smallest delay out of agent 1 (links 1 -> 2 and 1 -> 4), from the scenario's numbers:
+  // offset - amplitude; a receiver at step k needs the sample of step k - floor(T / dt) + 1.
+  double smallest = INFINITY;
+  for (const LinkSpec& l : f.s.links) {
+    if (l.from == 0) smallest = std::min(smallest, l.delay().offset() - std::abs(l.delay().terms().at(0).amplitude));
+  }
+  const long batch = std::min<long>(kMaxOutputBatch, std::lround(smallest / f.s.dt) - 1);
+  ASSERT_EQ(batch, kMaxOutputBatch);
+  auto net = f.agent_endpoint();
+  Group group(f.s, 0, f.reference, f.bus);
+  AgentProcess agent(f.s, f.options, 0, *net);
+  EXPECT_EQ(agent.run(), 0) << agent.report().error();
+  expect_steps_as_sim(group, f);
+  const long samples = std::accumulate(group.output_batches.begin(), group.output_batches.end(), 0L);
+  EXPECT_EQ(samples, f.s.steps() + 1);
+  EXPECT_LE(*std::max_element(group.output_batches.begin(), group.output_batches.end()), batch);
+  // Full batches but for a few waits early on (step 0 needs the neighbours' step 0, which the
+  // group sends once the agent has sent its own) and the end.
+  const long messages = static_cast<long>(group.output_batches.size());
+  EXPECT_GE(messages, (f.s.steps() + 1 + batch - 1) / batch);
+  EXPECT_LE(messages, (f.s.steps() + 1) / batch + 4);
 }
 
 // With the paper's delays the last step needs samples sent T earlier: the neighbours' last ones

@@ -65,7 +65,7 @@ class CoordinatorTest : public ::testing::Test {
   void SetUp() override {
     options_.run_id = "c1";
     options_.timeout = std::chrono::seconds(5);
-    ASSERT_GT(history_capacity(s_), static_cast<std::size_t>(wire::kStepsPerTelemetryBatch));
+    ASSERT_GT(max_step_lead(s_, Pacing::kVirtual), wire::kStepsPerTelemetryBatch);
   }
 
   void control(wire::RunControl::Kind kind, int agent_id) {
@@ -81,7 +81,7 @@ class CoordinatorTest : public ::testing::Test {
   void whole_run() {
     std::vector<StepTelemetry> first(s_.agents.size());
     for (std::size_t i = 0; i < s_.agents.size(); ++i) {
-      AgentNode node(s_, static_cast<int>(i));
+      AgentNode node(s_, static_cast<int>(i), Pacing::kLockStep);
       OutputSample out;
       ASSERT_EQ(node.begin_step(0, out), StepStatus::kOk);
       node.finish_step(0, false, first[i]);

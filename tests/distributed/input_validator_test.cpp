@@ -26,12 +26,20 @@ std::vector<std::uint8_t> bytes_of(const google::protobuf::MessageLite& message)
   return {s.begin(), s.end()};
 }
 
+/// Samples as the wire carries them: one OutputBatch.
+std::vector<std::uint8_t> batch_of(std::initializer_list<wire::AgentOutput> samples) {
+  wire::OutputBatch batch;
+  for (const wire::AgentOutput& m : samples) *batch.add_samples() = m;
+  return bytes_of(batch);
+}
+std::vector<std::uint8_t> bytes_of(const wire::AgentOutput& sample) { return batch_of({sample}); }
+
 /// Agent 1 of the paper's ring receives from agents 2 and 4; agent 3 is no neighbour of it.
 class OutputValidation : public ::testing::Test {
  protected:
   explicit OutputValidation(std::vector<std::string> overrides = {})
       : scenario_(load_scenario(test::scenario_path("paper-sim-delay25.yaml"), overrides)),
-        node_(scenario_, 0),
+        node_(scenario_, 0, Pacing::kVirtual),
         validator_(scenario_, node_, nullptr) {}  // the log has its own test
 
   /// A valid output of `sender` at `step`, as a message to alter before encoding.
@@ -80,10 +88,11 @@ TEST_F(OutputValidation, AcceptsValidSamplesOnTheirLinkAndTheyReachTheNode) {
   const wire::OutputVerdict v = check(2, std::vector<std::uint8_t>(encoded.begin(), encoded.end()));
   ASSERT_TRUE(v.accepted());
   EXPECT_EQ(node_.links()[v.slot].sender(), 2);
-  const OutputSample& sample = validator_.sample();
+  ASSERT_EQ(validator_.accepted().size(), 1u);
+  const OutputSample& sample = validator_.accepted()[0].sample;
   EXPECT_EQ(sample.sender, 2);
   EXPECT_EQ(sample.step, 0);
-  EXPECT_EQ(validator_.sample_wall_send_ns(), kWall);
+  EXPECT_EQ(validator_.accepted()[0].wall_send_ns, kWall);
   EXPECT_TRUE(test::matrices_near(sample.r, s.r, 0.0));
   EXPECT_TRUE(test::matrices_near(sample.x, s.x, 0.0));
   EXPECT_EQ(node_.links()[v.slot].newest_step(), 0);  // filed on its link
@@ -120,11 +129,14 @@ TEST_F(OutputValidation, CapsTheSizeBeforeParsing) {
   longest.set_send_time(1.0);  // 0.0 is the default, which proto3 does not encode
   longest.set_wall_send_ns(-1);
   for (int i = 0; i < kMaxIncomingLinks; ++i) longest.add_hears(std::numeric_limits<std::uint32_t>::max());
-  EXPECT_EQ(bytes_of(longest).size(), wire::max_output_bytes(2));
-  EXPECT_EQ(validator_.size_cap(), wire::max_output_bytes(2) + 64);
+  EXPECT_EQ(bytes_of(longest).size(), wire::max_batch_bytes(2, 1));
+  wire::OutputBatch full;
+  for (long k = 0; k < kMaxOutputBatch; ++k) *full.add_samples() = longest;
+  EXPECT_EQ(bytes_of(full).size(), wire::max_batch_bytes(2, kMaxOutputBatch));
+  EXPECT_EQ(validator_.size_cap(), wire::max_batch_bytes(2, kMaxOutputBatch) + 64);
 
   wire::AgentOutput big = output(2, 0);
-  for (int i = 0; i < 200; ++i) big.add_r(0.0);  // would parse (and fail the dimension)
+  for (int i = 0; i < 400; ++i) big.add_r(0.0);  // would parse (and fail the dimension)
   EXPECT_EQ(verdict(2, bytes_of(big)), "oversized");
   std::vector<std::uint8_t> padded = bytes_of(output(2, 0));
   padded.resize(validator_.size_cap() + 1, 0);
@@ -138,8 +150,32 @@ TEST_F(OutputValidation, RejectsGarbageAndTruncations) {
   std::vector<std::uint8_t> truncated = bytes_of(output(2, 0));
   truncated.resize(truncated.size() - 3);
   EXPECT_EQ(verdict(2, truncated), "malformed");
-  EXPECT_EQ(verdict(2, {}), "sender_mismatch");  // empty parses, as all defaults: sender 0
-  EXPECT_EQ(rejected(0)[SampleReject::kMalformed], 2);
+  EXPECT_EQ(verdict(2, {}), "malformed");  // parses, as a batch of no samples
+  EXPECT_EQ(verdict(2, batch_of({wire::AgentOutput()})), "sender_mismatch");  // one sample, all defaults
+  EXPECT_EQ(rejected(0)[SampleReject::kMalformed], 3);
+}
+
+// A batch is checked sample by sample, in order: the good ones are filed, each bad one is
+// counted; a batch longer than any sender sends is dropped whole.
+TEST_F(OutputValidation, ChecksEverySampleOfABatch) {
+  wire::AgentOutput bad = output(2, 3);
+  bad.set_r(0, std::numeric_limits<double>::quiet_NaN());
+  const wire::OutputVerdict v =
+      check(2, batch_of({output(2, 1), output(2, 2), bad, output(2, 2), output(4, 4), output(2, 5)}));
+  EXPECT_EQ(v.filed, 3);
+  EXPECT_EQ(v.dropped, 3);
+  ASSERT_EQ(validator_.accepted().size(), 3u);
+  EXPECT_EQ(validator_.accepted()[1].sample.step, 2);
+  EXPECT_EQ(validator_.accepted()[2].sample.step, 5);
+  EXPECT_EQ(node_.links()[0].newest_step(), 5);
+  EXPECT_EQ(rejected(0)[SampleReject::kNonFinite], 1);
+  EXPECT_EQ(rejected(0)[SampleReject::kStaleStep], 1);
+  EXPECT_EQ(rejected(0)[SampleReject::kSenderMismatch], 1);
+
+  wire::OutputBatch too_long;
+  for (long k = 0; k <= kMaxOutputBatch; ++k) *too_long.add_samples() = output(2, 6 + k);
+  EXPECT_EQ(verdict(2, bytes_of(too_long)), "malformed");
+  EXPECT_EQ(node_.links()[0].newest_step(), 5);
 }
 
 TEST_F(OutputValidation, RejectsASenderOtherThanTheKey) {
@@ -205,7 +241,7 @@ TEST_F(OutputValidation, RejectsWallStampsThatAreNoRealtimeClock) {
 }
 
 TEST_F(OutputValidation, RejectsStepsPastTheRunOrOutOfReach) {
-  const long lead = static_cast<long>(history_capacity(scenario_));
+  const long lead = node_.bounds().lead(wire::agent_index(scenario_, 2));
   EXPECT_EQ(verdict(2, bytes_of(output(2, lead + 1)), 0), "step_out_of_range");
   EXPECT_EQ(verdict(2, bytes_of(output(2, lead + 1)), 1), "accepted");
   EXPECT_EQ(verdict(2, bytes_of(output(2, scenario_.steps() + 1)), scenario_.steps()), "step_out_of_range");
@@ -277,7 +313,9 @@ TEST_F(OutputValidation, LogsTheFirstDropOfEachReasonThenAtALimitedRate) {
   const std::string logged(text, size);
   std::free(text);
   EXPECT_EQ(logged.find("agent 1: dropped an output keyed 2 (5 bytes): malformed: does not parse\n"), 0u) << logged;
-  EXPECT_NE(logged.find("agent 1: dropped an output keyed 9 (48 bytes): unknown_sender:"), std::string::npos) << logged;
+  const std::string unknown =
+      "agent 1: dropped an output keyed 9 (" + std::to_string(bytes_of(output(9, 0)).size()) + " bytes): unknown_sender:";
+  EXPECT_NE(logged.find(unknown), std::string::npos) << logged;
   // At most one line per reason per second: however slowly this loop ran, far fewer than 200.
   const auto lines = std::count(logged.begin(), logged.end(), '\n');
   EXPECT_GE(lines, 2);

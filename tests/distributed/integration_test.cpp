@@ -135,6 +135,19 @@ TEST(Distributed, VirtualClockRunEqualsSim) {
   expect_run_equals_sim(scenario_path("paper-sim-delay25.yaml") + " --set duration=3", "virtual");
 }
 
+// A directed cycle 1 -> 2 -> 3 -> 4 -> 1 whose first link has no delay: agent 1 sends every step
+// alone (lock-step), the others in batches as their delays allow; every agent waits on one
+// in-neighbour only, so a batch held back while its sender waits would deadlock the cycle.
+TEST(Distributed, VirtualClockRunEqualsSimOnADirectedCycleWithAZeroDelayLink) {
+  expect_run_equals_sim(scenario_path("paper-sim-delay25.yaml") +
+                            " --set duration=2"
+                            " --set 'links=[{from: 1, to: 2},"
+                            " {from: 2, to: 3, delay: {offset: 0.6, terms: [{amplitude: 0.5, omega: 0.5}]}},"
+                            " {from: 3, to: 4, delay: {offset: 0.3, terms: [{amplitude: 0.2, omega: 0.5}]}},"
+                            " {from: 4, to: 1, delay: {offset: 0.05}}]'",
+                        "cycle");
+}
+
 // The same with every network model on: jitter, loss, bursts, duplication, reordering, faults.
 TEST(Distributed, VirtualClockRunEqualsSimWithEveryNetworkModel) {
   expect_run_equals_sim(scenario_path("paper-sim-delay25-jitter.yaml") +

@@ -69,9 +69,9 @@ TEST_F(StepAlignerTest, RecordsEachStepOnceEveryAgentSentItInStepOrder) {
 }
 
 // Telemetry comes a batch at a time: one agent's whole batch before the others' is no gap, even
-// where the agents' lead (history_capacity) is shorter than a batch.
+// where the agents' lead (max_step_lead) is shorter than a batch.
 TEST_F(StepAlignerTest, AWholeBatchOfOneAgentAheadOfTheOthersIsNoGap) {
-  ASSERT_LT(history_capacity(s_), static_cast<std::size_t>(wire::kStepsPerTelemetryBatch));
+  ASSERT_LT(max_step_lead(s_, Pacing::kVirtual), wire::kStepsPerTelemetryBatch);
   StepAligner aligner(s_, false, 2s, record_);
   const Time now{};
   for (const int id : {1, 2, 3, 4}) {
@@ -93,11 +93,14 @@ TEST_F(StepAlignerTest, CountsSecondCopiesAndStepsAlreadyRecorded) {
   EXPECT_EQ(aligner.dropped(), 2);
 }
 
-// Virtual clock: a step waited for is given up once the newest is a whole ring ahead of it.
+// Virtual clock: the ring spans the run, so no step that may still come is given up; a step
+// waited for is given up once the newest is a whole ring ahead of it (here in a ring shortened
+// by a step past the run, as only a forged step can be).
 TEST_F(StepAlignerTest, ASilentAgentsStepsAreRecordedWithoutItWhenTheRingIsFull) {
   StepAligner aligner(s_, false, 2s, record_);
   const Time now{};
   const long ring = aligner.ring_steps();
+  EXPECT_EQ(ring, s_.steps() + 1);
   for (long k = 0; k < ring; ++k) file_all(aligner, k, now, 3);
   EXPECT_TRUE(recorded_.empty());
   file_all(aligner, ring, now, 3);  // a ring ahead of step 0

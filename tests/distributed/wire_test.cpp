@@ -13,7 +13,7 @@ namespace {
 
 TEST(Wire, TelemetryRoundTripChecksTheScenario) {
   const Scenario s = load_scenario(test::scenario_path("paper-sim-sync.yaml"));
-  AgentNode node(s, 0);
+  AgentNode node(s, 0, Pacing::kLockStep);
   OutputSample out;
   ASSERT_EQ(node.begin_step(0, out), StepStatus::kOk);
   StepTelemetry step;

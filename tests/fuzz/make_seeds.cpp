@@ -2,10 +2,11 @@
 //
 //   tasksync_fuzz_seeds DIR
 //
-// A few inputs in the format of fuzz_input.hpp: valid streams of outputs for each receiver,
-// and streams mixed with what validation must drop (replays, old send times, garbage,
-// truncations, oversized messages, wrong senders and dimensions, NaN, Inf, values beyond the
-// bound) and with valid and invalid run-control messages.
+// A few inputs in the format of fuzz_input.hpp: valid streams of outputs for each receiver, one
+// sample per message and in batches (the virtual clock's), and streams mixed with what
+// validation must drop (replays, old send times, garbage, truncations, oversized messages, wrong
+// senders and dimensions, NaN, Inf, values beyond the bound, bad samples inside a batch, batches
+// empty or too long) and with valid and invalid run-control messages.
 
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,14 @@ std::vector<std::uint8_t> bytes_of(const google::protobuf::MessageLite& message)
   const std::string s = message.SerializeAsString();
   return {s.begin(), s.end()};
 }
+
+/// Outputs as the wire carries them: one OutputBatch (a lone sample is a batch of one).
+std::vector<std::uint8_t> batch_of(const std::vector<wire::AgentOutput>& samples) {
+  wire::OutputBatch batch;
+  for (const wire::AgentOutput& m : samples) *batch.add_samples() = m;
+  return bytes_of(batch);
+}
+std::vector<std::uint8_t> bytes_of(const wire::AgentOutput& sample) { return batch_of({sample}); }
 
 wire::AgentOutput output(const Scenario& s, std::uint32_t sender, long step) {
   wire::AgentOutput m;
@@ -136,6 +145,24 @@ int main(int argc, char** argv) {
   valid_steps(bad, s, 0, 5, 10);
   fuzz::append_steps(bad, 15);
   write(dir, "invalid-outputs", bad);
+
+  // Agent 1's neighbours in batches of 3 (as many as fit a record), then batches that carry bad
+  // samples among good ones, an empty batch and one longer than any sender sends.
+  std::vector<std::uint8_t> batches{0};
+  for (long k = 0; k < 12; k += 3) {
+    for (const std::uint32_t sender : senders_of(s, 0)) {
+      fuzz::append(batches, sender == 4 ? Op::kOutputThenStep : Op::kOutput, sender,
+                   batch_of({output(s, sender, k), output(s, sender, k + 1), output(s, sender, k + 2)}));
+    }
+  }
+  wire::AgentOutput nan = output(s, 2, 13);
+  nan.set_r(0, std::numeric_limits<double>::quiet_NaN());
+  fuzz::append(batches, Op::kOutput, 2, batch_of({output(s, 2, 12), nan, output(s, 2, 14)}));
+  fuzz::append(batches, Op::kOutput, 4, batch_of({output(s, 4, 12), output(s, 4, 11), output(s, 2, 13)}));
+  fuzz::append(batches, Op::kOutput, 2, batch_of({}));
+  fuzz::append(batches, Op::kOutput, 4, batch_of(std::vector<wire::AgentOutput>(kMaxOutputBatch + 1)));
+  fuzz::append_steps(batches, 15);
+  write(dir, "batches", batches);
 
   // Run control: the protocol's messages, then bad ones.
   std::vector<std::uint8_t> ctl{1};

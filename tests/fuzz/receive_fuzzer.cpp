@@ -37,34 +37,46 @@ class Receiver {
  public:
   Receiver(const Scenario& s, int index)
       : s_(s),
-        node_(s, index),
+        node_(s, index, Pacing::kRealtime),
         outputs_(s, node_, nullptr),
         control_(s, fuzz::kRunId, true, "fuzz", nullptr) {
     running_ = node_.begin_step(0, own_) == StepStatus::kOk;
   }
 
   void output(std::uint32_t key, std::span<const std::uint8_t> bytes) {
-    ++messages_;
-    const long newest = [&] {
-      const int slot = node_.slot_of(static_cast<int>(key));
-      return slot < 0 ? -1L : node_.links()[slot].newest_step();
-    }();
+    // What the validator must account for, worked out apart from it: one count for a message
+    // dropped whole, else one per sample.
+    wire::OutputBatch parsed;
+    const int samples = bytes.size() <= outputs_.size_cap() &&
+                                parsed.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))
+                            ? parsed.samples_size()
+                            : 0;
+    const int slot = node_.slot_of(static_cast<int>(key));
+    const bool per_sample = slot >= 0 && samples >= 1 && samples <= kMaxOutputBatch;
+    messages_ += per_sample ? samples : 1;
+    long newest = slot < 0 ? -1L : node_.links()[slot].newest_step();  // each accepted step is after it
     const wire::OutputVerdict verdict = outputs_.admit(key, bytes, kTakenNs);
-    if (!verdict.accepted()) return;
-    ++accepted_;
-    const OutputSample& sample = outputs_.sample();
-    require(verdict.slot >= 0 && verdict.slot < static_cast<int>(node_.links().size()), "accepted on no link");
-    require(node_.links()[verdict.slot].sender() == sample.sender && sample.sender == static_cast<int>(key),
-            "accepted from another sender than the link's");
-    const int m = s_.trajectory.dim();
-    require(sample.r.size() == m && sample.x.size() == m, "accepted the wrong dimension");
-    require(sample.r.allFinite() && sample.x.allFinite() && std::isfinite(sample.send_time), "accepted non-finite");
-    require(sample.r.cwiseAbs().maxCoeff() <= s_.wire_max_abs_value &&
-                sample.x.cwiseAbs().maxCoeff() <= s_.wire_max_abs_value,
-            "accepted beyond the bound");
-    require(sample.step > newest && sample.step <= s_.steps(), "accepted a stale or late step");
-    require(outputs_.sample_wall_send_ns() > 0, "accepted a wall stamp that is no CLOCK_REALTIME time");
-    require(node_.links()[verdict.slot].newest_step() == sample.step, "the node did not file an accepted sample");
+    require(verdict.filed + verdict.dropped == (per_sample ? samples : 1), "a sample neither filed nor counted");
+    require(verdict.filed == static_cast<int>(outputs_.accepted().size()), "filed samples not listed as accepted");
+    accepted_ += verdict.filed;
+    for (const wire::AcceptedOutput& accepted : outputs_.accepted()) {
+      const OutputSample& sample = accepted.sample;
+      require(verdict.slot >= 0 && verdict.slot < static_cast<int>(node_.links().size()), "accepted on no link");
+      require(node_.links()[verdict.slot].sender() == sample.sender && sample.sender == static_cast<int>(key),
+              "accepted from another sender than the link's");
+      const int m = s_.trajectory.dim();
+      require(sample.r.size() == m && sample.x.size() == m, "accepted the wrong dimension");
+      require(sample.r.allFinite() && sample.x.allFinite() && std::isfinite(sample.send_time), "accepted non-finite");
+      require(sample.r.cwiseAbs().maxCoeff() <= s_.wire_max_abs_value &&
+                  sample.x.cwiseAbs().maxCoeff() <= s_.wire_max_abs_value,
+              "accepted beyond the bound");
+      require(sample.step > newest && sample.step <= s_.steps(), "accepted a stale or late step");
+      require(accepted.wall_send_ns > 0, "accepted a wall stamp that is no CLOCK_REALTIME time");
+      newest = sample.step;
+    }
+    if (verdict.filed > 0) {
+      require(node_.links()[verdict.slot].newest_step() == newest, "the node did not file an accepted sample");
+    }
   }
 
   void control(std::uint32_t key, std::span<const std::uint8_t> bytes) {
@@ -92,7 +104,7 @@ class Receiver {
   void check_counts() const {
     long rejected = outputs_.rejected_unattributed().total() + control_.rejected().total();
     for (const IncomingLink& link : node_.links()) rejected += link.rejected().total();
-    require(accepted_ + rejected == messages_, "a message neither accepted nor counted");
+    require(accepted_ + rejected == messages_, "a message or sample neither accepted nor counted");
   }
 
  private:

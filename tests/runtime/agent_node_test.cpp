@@ -20,11 +20,11 @@ bool hears(const OutputSample& out, int id) {
 // for r_j(t - T)) made the effective delay negative.
 TEST(AgentNode, AStandInFromAheadOfTheClockIsUsedAtAgeZero) {
   const Scenario s = load_scenario(test::scenario_path("paper-sim-sync.yaml"));  // no delay
-  AgentNode node(s, 0);
+  AgentNode node(s, 0, Pacing::kLockStep);
   OutputSample own, ahead;
   StepTelemetry telemetry;
   ASSERT_EQ(node.begin_step(10, own), StepStatus::kOk);
-  AgentNode sender(s, 1);
+  AgentNode sender(s, 1, Pacing::kLockStep);
   ASSERT_EQ(sender.begin_step(500, ahead), StepStatus::kOk);
   node.receive(node.slot_of(sender.id()), ahead);
   node.finish_step(10, true, telemetry);
@@ -37,13 +37,13 @@ TEST(AgentNode, AStandInFromAheadOfTheClockIsUsedAtAgeZero) {
 TEST(AgentNode, AJoiningNodeHearsNobodyUntilItIsOnItsPath) {
   const Scenario s = load_scenario(test::scenario_path("paper-sim-sync.yaml"));
   OutputSample out;
-  AgentNode starting(s, 0);
+  AgentNode starting(s, 0, Pacing::kRealtime);
   ASSERT_EQ(starting.begin_step(0, out), StepStatus::kOk);
   EXPECT_TRUE(starting.in_graph());
   EXPECT_EQ(out.hears_count, 2);
   EXPECT_TRUE(hears(out, starting.links()[0].sender()) && hears(out, starting.links()[1].sender()));
 
-  AgentNode joining(s, 0, /*joining=*/true);
+  AgentNode joining(s, 0, Pacing::kRealtime, /*joining=*/true);
   ASSERT_EQ(joining.begin_step(0, out), StepStatus::kOk);  // q0 is far off Xd(0)
   EXPECT_GT((joining.core().state().x - s.trajectory.at(0.0).x).norm(), s.failure.rejoin_tracking_error);
   EXPECT_FALSE(joining.in_graph());
@@ -53,7 +53,7 @@ TEST(AgentNode, AJoiningNodeHearsNobodyUntilItIsOnItsPath) {
   // because nothing has arrived from its neighbours (its edges start dropped).
   const Scenario lenient = load_scenario(test::scenario_path("paper-sim-sync.yaml"),
                                          {"failure.rejoin_tracking_error=10"});
-  AgentNode entering(lenient, 0, /*joining=*/true);
+  AgentNode entering(lenient, 0, Pacing::kRealtime, /*joining=*/true);
   ASSERT_EQ(entering.begin_step(0, out), StepStatus::kOk);
   EXPECT_TRUE(entering.in_graph());
   EXPECT_EQ(out.hears_count, 0);

@@ -107,7 +107,7 @@ namespace {
 long allocations_per_500_steps(const std::string& scenario) {
   const Scenario s = load_scenario(test::scenario_path(scenario), {"integrator.substeps=2"});
   std::vector<std::unique_ptr<AgentNode>> nodes;
-  for (size_t i = 0; i < s.agents.size(); ++i) nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i)));
+  for (size_t i = 0; i < s.agents.size(); ++i) nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i), Pacing::kLockStep));
   std::vector<OutputSample> outputs(nodes.size());
   std::vector<StepTelemetry> telemetry(nodes.size());
   auto step = [&](long k) {
@@ -139,7 +139,7 @@ TEST(Allocation, OmniStepWithKdlGroundTruthDoesNotAllocate) {
 TEST(Allocation, ValidatedReceivePathDoesNotAllocate) {
   const Scenario s = load_scenario(test::scenario_path("paper-sim-delay25-jitter.yaml"));
   std::vector<std::unique_ptr<AgentNode>> nodes;
-  for (size_t i = 0; i < s.agents.size(); ++i) nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i)));
+  for (size_t i = 0; i < s.agents.size(); ++i) nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i), Pacing::kLockStep));
   AgentNode& receiver = *nodes[0];
   wire::OutputValidator validator(s, receiver);
   wire::Codec codec;

@@ -41,9 +41,11 @@ bool own_sample(std::span<const std::uint8_t> bytes) {
       std::equal(std::begin(kGarbageMark), std::end(kGarbageMark), bytes.begin())) {
     return true;
   }
-  tasksync::wire::AgentOutput output;
-  if (output.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) && output.x_size() > 0 &&
-      std::all_of(output.x().begin(), output.x().end(), [](double x) { return x == kOwnPosition; })) {
+  tasksync::wire::OutputBatch outputs;
+  if (outputs.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) && outputs.samples_size() > 0 &&
+      outputs.samples(0).x_size() > 0 &&
+      std::all_of(outputs.samples(0).x().begin(), outputs.samples(0).x().end(),
+                  [](double x) { return x == kOwnPosition; })) {
     return true;
   }
   tasksync::wire::RunControl control;
@@ -154,10 +156,12 @@ int main(int argc, char** argv) {
   own_matches[kOutput] = options.read[kOutput] && std::count(agents.begin(), agents.end(), impersonate) > 0;
   int matched_readers = 0, matched_writers = 0;  ///< the most remote endpoints matched on a channel
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  const auto publish = [&](Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes, const char* what) {
+  // `count`: what the receivers count it as (a replayed batch: each of its samples is stale).
+  const auto publish = [&](Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes, const char* what,
+                           long count = 1) {
     net->publish(channel, key, bytes);
     ++published;
-    ++sent[what];
+    sent[what] += count;
   };
   while (!g_stop && net->matched_readers(Channel::kOutput) - own_matches[kOutput] < wait_readers &&
          std::chrono::steady_clock::now() < until) {
@@ -179,7 +183,10 @@ int main(int argc, char** argv) {
     if (attacking("stop") && k % 50 == 0) publish(Channel::kControl, 0, stop_bytes, "stop");  // key 0: as the coordinator
     if (attacking("oversized")) publish(Channel::kOutput, impersonate, oversized, "oversized");
     if (attacking("replay") && captured.size() > kReplayAge) {
-      publish(Channel::kOutput, impersonate, captured[captured.size() - 1 - kReplayAge], "replay");
+      const std::vector<std::uint8_t>& old = captured[captured.size() - 1 - kReplayAge];
+      tasksync::wire::OutputBatch batch;
+      batch.ParseFromArray(old.data(), static_cast<int>(old.size()));
+      publish(Channel::kOutput, impersonate, old, "replay", batch.samples_size());
     }
     if (k == 0 && !ready_file.empty()) std::ofstream(ready_file) << "publishing\n";
     for (int c = 0; c < tasksync::transport::kChannelCount; ++c) {

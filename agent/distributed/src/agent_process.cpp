@@ -128,9 +128,10 @@ AgentProcess::AgentProcess(const Scenario& scenario, const ProcessOptions& optio
       net_(net),
       hooks_(std::move(hooks)),
       control_(std::make_unique<ControlSink>(scenario, options.run_id, id_, realtime_)),
-      node_(std::make_unique<AgentNode>(scenario, index)),
+      node_(std::make_unique<AgentNode>(scenario, index, pacing())),
       out_degree_(static_cast<int>(std::count_if(scenario.links.begin(), scenario.links.end(),
                                                  [&](const LinkSpec& l) { return l.from == index; }))),
+      batch_steps_(realtime_ ? 1 : static_cast<int>(output_batch_steps(scenario, index))),
       senders_(node_->links().size()),
       lost_since_(node_->links().size(), -1.0) {
   report_.set_agent(static_cast<std::uint32_t>(id_));
@@ -211,7 +212,7 @@ bool AgentProcess::enter() {
       fail("the group's run is over: joined at t = " + std::to_string(first_step_ * scenario_.dt) + " s");
       return false;
     }
-    node_ = std::make_unique<AgentNode>(scenario_, index_, /*joining=*/true);
+    node_ = std::make_unique<AgentNode>(scenario_, index_, pacing(), /*joining=*/true);
     std::fprintf(stderr, "%s: joining the running group at t = %.3f s\n", name_.c_str(), first_step_ * scenario_.dt);
   }
   next_step_ = first_step_;
@@ -231,6 +232,7 @@ void AgentProcess::run_steps() {
   for (; next_step_ <= scenario_.steps() && ok(); ++next_step_) {
     if (!step(next_step_)) break;
   }
+  if (ok()) publish_outputs(next_step_ - 1);
   if (wire::batch_size(codec_) > 0) publish_telemetry_batch();
   net_.flush();
 }
@@ -247,21 +249,21 @@ bool AgentProcess::step(long k) {
     fail("t = " + std::to_string(k * scenario_.dt) + " s: " + describe(status));
     return false;
   }
-  // Real-time outputs are best effort and never refused; a reliable (virtual-clock) output that
-  // found no room within the blocking time is lost, and a neighbour would wait for it forever.
-  if (!net_.publish(Channel::kOutput, id_, wire::encode_output(out_, realtime_ns(), codec_))) {
-    fail("step " + std::to_string(k) + ": the output found no room in the transport: a neighbour takes no samples");
+  // Real time: every output at once. Virtual clock: held back up to the batch, which no
+  // out-neighbour can need before the sender's next step (output_batch_steps).
+  wire::append_output(out_, codec_);
+  if (wire::output_batch_size(codec_) >= batch_steps_ && !publish_outputs(k)) return false;
+  if (realtime_) {
+    net_.take(Channel::kOutput, *outputs_);
+    // DDS's verdict on each neighbour. The virtual clock keeps its numbers to the link models
+    // (equal to `sim`): there liveliness only ends a wait that can no longer succeed.
+    for (std::size_t slot = 0; slot < senders_.size(); ++slot) {
+      senders_[slot] = net_.sender_status(slot);
+      node.link(static_cast<int>(slot)).set_sender_alive(senders_[slot].alive);
+    }
+  } else if (!wait_for_inputs(k)) {
     return false;
   }
-  ++sent_;
-  net_.take(Channel::kOutput, *outputs_);
-  // DDS's verdict on each neighbour. The virtual clock keeps its numbers to the link models
-  // (equal to `sim`): there liveliness only ends a wait that can no longer succeed.
-  for (std::size_t slot = 0; slot < senders_.size(); ++slot) {
-    senders_[slot] = net_.sender_status(slot);
-    if (realtime_) node.link(static_cast<int>(slot)).set_sender_alive(senders_[slot].alive);
-  }
-  if (!realtime_ && !wait_for_inputs(k)) return false;
   if (k % kControlEverySteps == 0) net_.take(Channel::kControl, *control_);
   if (should_stop()) {
     fail(hooks_.interrupted() ? "interrupted" : "stopped by the coordinator: " + control_->stop_reason);
@@ -284,10 +286,26 @@ void AgentProcess::sleep_until_period(long k) {
   if (late > scenario_.dt) ++deadline_misses_;
 }
 
+bool AgentProcess::publish_outputs(long k) {
+  if (wire::output_batch_size(codec_) == 0) return true;
+  sent_ += wire::output_batch_size(codec_);
+  // Real-time outputs are best effort and never refused; a reliable (virtual-clock) output that
+  // found no room within the blocking time is lost, and a neighbour would wait for it forever.
+  if (!net_.publish(Channel::kOutput, id_, wire::encode_outputs(realtime_ns(), codec_))) {
+    fail("step " + std::to_string(k) + ": the output found no room in the transport: a neighbour takes no samples");
+    return false;
+  }
+  return true;
+}
+
 bool AgentProcess::wait_for_inputs(long k) {
   AgentNode& node = *node_;
+  // Samples are taken (and parsed) only once the link models say one is due.
   if (node.has_inputs_for(k)) return true;
-  net_.flush();  // never wait while holding back own samples
+  // Never wait while holding back own samples: a neighbour may be waiting for them (no deadlock).
+  if (!publish_outputs(k)) return false;
+  net_.flush();
+  net_.take(Channel::kOutput, *outputs_);
   const auto give_up_at = deadline();
   while (!node.has_inputs_for(k) && !should_stop()) {
     if (std::chrono::steady_clock::now() > give_up_at) {
@@ -343,6 +361,7 @@ void AgentProcess::fill_report() {
   wire::put_counts(control_->validator.rejected(), *report_.mutable_control_rejected());
   report_.clear_links();
   for (std::size_t slot = 0; slot < node_->links().size(); ++slot) {
+    senders_[slot] = net_.sender_status(slot);  // the virtual clock reads it only here
     const IncomingLink& link = node_->links()[slot];
     LinkResult result = link.result();
     result.dds = LinkResult::Dds{senders_[slot].deadline_missed, senders_[slot].liveliness_lost};

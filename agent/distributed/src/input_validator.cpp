@@ -27,7 +27,9 @@ double time_tolerance(double dt) { return 1e-6 * dt; }
 
 }  // namespace
 
-std::size_t output_size_cap(int task_dim) { return max_output_bytes(task_dim) + 64; }
+std::size_t output_size_cap(int task_dim) {
+  return max_batch_bytes(task_dim, static_cast<int>(kMaxOutputBatch)) + 64;
+}
 
 OutputValidator::OutputValidator(const Scenario& scenario, AgentNode& node, std::FILE* log)
     : scenario_(scenario),
@@ -35,41 +37,57 @@ OutputValidator::OutputValidator(const Scenario& scenario, AgentNode& node, std:
       name_("agent " + std::to_string(node.id())),
       log_file_(log),
       size_cap_(output_size_cap(scenario.trajectory.dim())),
-      task_dim_(scenario.trajectory.dim()),
-      max_lead_(static_cast<long>(history_capacity(scenario))) {}
+      task_dim_(scenario.trajectory.dim()) {}
 
 OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t taken_ns) {
+  accepted_count_ = 0;
   // The envelope key names the link, so even a message that does not parse is counted on it.
-  const int slot = node_.slot_of(static_cast<int>(key));
-  if (slot < 0) {
-    return drop(-1, agent_index(scenario_, key) < 0 ? SampleReject::kUnknownSender : SampleReject::kNotNeighbour, key,
-                bytes.size());
+  OutputVerdict verdict;
+  verdict.slot = node_.slot_of(static_cast<int>(key));
+  if (verdict.slot < 0) {
+    drop(verdict, agent_index(scenario_, key) < 0 ? SampleReject::kUnknownSender : SampleReject::kNotNeighbour, key,
+         bytes.size());
+    return verdict;
   }
-  if (bytes.size() > size_cap_) return drop(slot, SampleReject::kOversized, key, bytes.size());
-  if (!message_.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
-    return drop(slot, SampleReject::kMalformed, key, bytes.size());
+  if (bytes.size() > size_cap_) {
+    drop(verdict, SampleReject::kOversized, key, bytes.size());
+    return verdict;
   }
-  IncomingLink& link = node_.link(slot);
-  if (const auto reason = check_fields(link, key)) return drop(slot, *reason, key, bytes.size());
-
-  sample_.sender = static_cast<int>(key);
-  sample_.step = static_cast<long>(message_.step());
-  sample_.send_time = message_.send_time();
-  sample_.r.resize(task_dim_);
-  sample_.x.resize(task_dim_);
-  for (int i = 0; i < task_dim_; ++i) {
-    sample_.r[i] = message_.r(i);
-    sample_.x[i] = message_.x(i);
+  if (!message_.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) || message_.samples_size() == 0 ||
+      message_.samples_size() > kMaxOutputBatch) {
+    drop(verdict, SampleReject::kMalformed, key, bytes.size());
+    return verdict;
   }
-  sample_.hears_count = message_.hears_size();
-  for (int i = 0; i < sample_.hears_count; ++i) sample_.hears[i] = static_cast<int>(message_.hears(i));
-  link.add_latency(static_cast<double>(taken_ns - message_.wall_send_ns()) * 1e-9);
-  node_.receive(slot, sample_);
-  return {slot, std::nullopt};
+  // Sample by sample, in order: each is checked against the link as the ones before it left it.
+  IncomingLink& link = node_.link(verdict.slot);
+  for (const AgentOutput& m : message_.samples()) {
+    if (const auto reason = check_fields(m, link, key)) {
+      drop(verdict, *reason, key, bytes.size());
+      continue;
+    }
+    AcceptedOutput& out = accepted_[accepted_count_++];
+    OutputSample& sample = out.sample;
+    sample.sender = static_cast<int>(key);
+    sample.step = static_cast<long>(m.step());
+    sample.send_time = m.send_time();
+    sample.r.resize(task_dim_);
+    sample.x.resize(task_dim_);
+    for (int i = 0; i < task_dim_; ++i) {
+      sample.r[i] = m.r(i);
+      sample.x[i] = m.x(i);
+    }
+    sample.hears_count = m.hears_size();
+    for (int i = 0; i < sample.hears_count; ++i) sample.hears[i] = static_cast<int>(m.hears(i));
+    out.wall_send_ns = m.wall_send_ns();
+    link.add_latency(static_cast<double>(taken_ns - m.wall_send_ns()) * 1e-9);
+    node_.receive(verdict.slot, sample);
+    ++verdict.filed;
+  }
+  return verdict;
 }
 
-std::optional<SampleReject> OutputValidator::check_fields(const IncomingLink& link, std::uint32_t key) const {
-  const AgentOutput& m = message_;
+std::optional<SampleReject> OutputValidator::check_fields(const AgentOutput& m, const IncomingLink& link,
+                                                          std::uint32_t key) const {
   if (m.sender() != key) return SampleReject::kSenderMismatch;
   if (m.r_size() != task_dim_ || m.x_size() != task_dim_ || m.hears_size() > kMaxIncomingLinks) {
     return SampleReject::kWrongDimension;
@@ -84,9 +102,10 @@ std::optional<SampleReject> OutputValidator::check_fields(const IncomingLink& li
   }
   // Latencies are measured as now - wall_send_ns: a positive stamp keeps that from overflowing.
   if (m.wall_send_ns() <= 0) return SampleReject::kBadWallStamp;
-  // A neighbour is never further ahead than the node's history holds (history_capacity); a step
-  // beyond that would otherwise make every later, genuine sample of the link look stale.
-  const long reach = std::min(scenario_.steps(), std::max(node_.step(), 0L) + max_lead_);
+  // A neighbour is never further ahead than its lead over this agent (StepBounds::lead, what the
+  // link's history is sized for); a step beyond that would otherwise make every later, genuine
+  // sample of the link look stale.
+  const long reach = std::min(scenario_.steps(), std::max(node_.step(), 0L) + node_.bounds().lead(link.sender_index()));
   if (m.step() > static_cast<std::uint64_t>(reach)) return SampleReject::kStepOutOfRange;
   const long step = static_cast<long>(m.step());
   if (step <= link.newest_step()) return SampleReject::kStaleStep;
@@ -95,18 +114,19 @@ std::optional<SampleReject> OutputValidator::check_fields(const IncomingLink& li
   return std::nullopt;
 }
 
-OutputVerdict OutputValidator::drop(int slot, SampleReject reason, std::uint32_t key, std::size_t size) {
-  if (slot < 0) {
+void OutputValidator::drop(OutputVerdict& verdict, SampleReject reason, std::uint32_t key, std::size_t size) {
+  if (verdict.slot < 0) {
     unattributed_.add(reason);
   } else {
-    node_.link(slot).reject(reason);
+    node_.link(verdict.slot).reject(reason);
   }
+  ++verdict.dropped;
+  verdict.reject = reason;
   const long unlogged = log_file_ ? log_.admit(reason, monotonic_seconds()) : -1;
   if (unlogged >= 0) {
     std::fprintf(log_file_, "%s: dropped an output keyed %u (%zu bytes): %s: %s%s\n", name_.c_str(), key, size,
                  to_string(reason), describe(reason), unlogged_note(unlogged).c_str());
   }
-  return {slot, reason};
 }
 
 ControlValidator::ControlValidator(const Scenario& scenario, std::string run_id, bool realtime, std::string log_name,

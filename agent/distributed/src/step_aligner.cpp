@@ -10,16 +10,48 @@ namespace tasksync {
 
 StepAligner::StepAligner(const Scenario& scenario, bool realtime, SteadyClock::duration lost_after, Record record)
     : s_(scenario), record_(std::move(record)), n_(scenario.agents.size()),
-      // The agents' lead over each other (history_capacity), a telemetry batch either side (an
-      // agent's steps arrive a batch at a time), and at least a second. Without delays the lead
-      // is 12 steps: one agent's batch ahead of the others' made gaps of 8 steps in every 20.
-      capacity_(std::max<std::size_t>(history_capacity(scenario) + 2 * wire::kStepsPerTelemetryBatch,
-                                      static_cast<std::size_t>(std::lround(1.0 / scenario.dt)) + 1)),
-      slots_(capacity_ * n_), has_(capacity_ * n_, false), filled_(capacity_, 0), last_heard_(n_),
-      finished_(n_, false), gaps_(n_), realtime_(realtime), lost_after_(lost_after),
+      // Real time: the agents' lead over each other, a telemetry batch either side (an agent's
+      // steps arrive a batch at a time), and at least a second. The virtual clock: the whole
+      // run. Its agents' steps are never further apart than max_step_lead, but their telemetry
+      // in flight adds to that without bound (a ring of lead + 2 batches gave up steps of
+      // paper-sim-delay25 that were still coming); rows are pooled, so memory follows the
+      // actual spread either way.
+      capacity_(static_cast<std::size_t>(
+          realtime ? std::max(max_step_lead(scenario, Pacing::kRealtime) + 2 * wire::kStepsPerTelemetryBatch,
+                              std::lround(1.0 / scenario.dt) + 1)
+                   : scenario.steps() + 1)),
+      ring_(capacity_), last_heard_(n_), finished_(n_, false), gaps_(n_), realtime_(realtime),
+      lost_after_(lost_after),
       // Real time gives up on a step after a second (the ring holds more), the virtual clock
       // when the ring is full.
       lag_(realtime ? std::lround(1.0 / scenario.dt) : static_cast<long>(capacity_)) {}
+
+StepAligner::Row& StepAligner::row(long step) {
+  std::unique_ptr<Row>& row = ring_[static_cast<std::size_t>(step) % capacity_];
+  if (row) return *row;
+  if (spare_.empty()) {
+    row = std::make_unique<Row>();
+    row->steps.resize(n_);
+    row->has.assign(n_, false);
+  } else {
+    row = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  return *row;
+}
+
+bool StepAligner::complete(long step) const {
+  const Row* pending = ring_[static_cast<std::size_t>(step) % capacity_].get();
+  return pending && pending->filled == n_;
+}
+
+void StepAligner::release(long step) {
+  std::unique_ptr<Row>& row = ring_[static_cast<std::size_t>(step) % capacity_];
+  if (!row) return;
+  std::fill(row->has.begin(), row->has.end(), false);
+  row->filled = 0;
+  spare_.push_back(std::move(row));
+}
 
 bool StepAligner::file(const StepTelemetry& step, SteadyClock::time_point now) {
   const int agent = wire::agent_index(s_, step.agent);
@@ -33,15 +65,15 @@ bool StepAligner::file(const StepTelemetry& step, SteadyClock::time_point now) {
   newest_ = std::max(newest_, step.step);
   // Steps that far behind cannot complete any more.
   while (!resuming_ && next_step_ + lag_ <= newest_) record_next();
-  const std::size_t slot = (step.step % capacity_) * n_ + agent;
-  if (has_[slot]) {
+  Row& pending = row(step.step);
+  if (pending.has[agent]) {
     ++dropped_;  // a second copy of a step
     return false;
   }
-  slots_[slot] = step;
-  has_[slot] = true;
-  ++filled_[step.step % capacity_];
-  while (!resuming_ && next_step_ <= newest_ && filled_[next_step_ % capacity_] == n_) record_next();
+  pending.steps[agent] = step;
+  pending.has[agent] = true;
+  ++pending.filled;
+  while (!resuming_ && next_step_ <= newest_ && complete(next_step_)) record_next();
   return true;
 }
 
@@ -52,9 +84,9 @@ void StepAligner::finished(int index, SteadyClock::time_point now) {
 
 void StepAligner::record_without_silent(SteadyClock::time_point now, SteadyClock::duration quiet) {
   if (resuming_ || next_step_ > s_.steps() || next_step_ > newest_) return;
-  const std::size_t ring = (next_step_ % capacity_) * n_;
+  const Row* pending = ring_[static_cast<std::size_t>(next_step_) % capacity_].get();
   for (std::size_t a = 0; a < n_; ++a) {
-    const bool waited_for = !has_[ring + a];
+    const bool waited_for = !pending || !pending->has[a];
     if (waited_for && now - last_heard_[a] < quiet) return;
     if (!waited_for && !finished_[a]) return;
   }
@@ -85,11 +117,7 @@ bool StepAligner::resume_from(const StepTelemetry& step, int agent, SteadyClock:
   if (first_heard_[agent] < 0) first_heard_[agent] = step.step;
   const long furthest = *std::max_element(first_heard_.begin(), first_heard_.end());
   const long start = std::min(s_.steps(), furthest + 2 * wire::kStepsPerTelemetryBatch);
-  for (; next_step_ < start; ++next_step_) {  // what was kept of steps now before the start
-    const std::size_t ring = (next_step_ % capacity_) * n_;
-    std::fill(has_.begin() + static_cast<long>(ring), has_.begin() + static_cast<long>(ring + n_), false);
-    filled_[next_step_ % capacity_] = 0;
-  }
+  for (; next_step_ < start; ++next_step_) release(next_step_);  // what was kept of steps now before the start
   resumed_at_ = next_step_;
   const bool everyone = std::count(first_heard_.begin(), first_heard_.end(), -1) == 0;
   if (everyone || (realtime_ && now - resume_started_ > lost_after_)) resuming_ = false;
@@ -98,14 +126,11 @@ bool StepAligner::resume_from(const StepTelemetry& step, int agent, SteadyClock:
 
 /// Records next_step_ with whatever arrived; an agent missing from it enters its gap.
 void StepAligner::record_next() {
-  const std::size_t ring = (next_step_ % capacity_) * n_;
+  Row& pending = row(next_step_);
   const double t = next_step_ * s_.dt;
   for (std::size_t a = 0; a < n_; ++a) {
-    if (has_[ring + a]) {
-      has_[ring + a] = false;
-      continue;
-    }
-    StepTelemetry& hole = slots_[ring + a];
+    if (pending.has[a]) continue;
+    StepTelemetry& hole = pending.steps[a];
     hole.agent = s_.agents[a].id;
     hole.step = next_step_;
     hole.t = t;
@@ -115,8 +140,8 @@ void StepAligner::record_next() {
     if (!gaps.empty() && std::abs(gaps.back().second - (t - s_.dt)) < 0.5 * s_.dt) gaps.back().second = t;
     else gaps.emplace_back(t, t);
   }
-  record_(std::span(slots_).subspan(ring, n_));
-  filled_[next_step_ % capacity_] = 0;
+  record_(pending.steps);
+  release(next_step_);
   ++next_step_;
 }
 

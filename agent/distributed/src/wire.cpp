@@ -1,5 +1,6 @@
 #include "tasksync/distributed/wire.hpp"
 
+#include <cassert>
 #include <cmath>
 
 namespace tasksync::wire {
@@ -61,18 +62,32 @@ int agent_index(const Scenario& scenario, std::uint32_t id) {
   return -1;
 }
 
-std::span<const std::uint8_t> encode_output(const OutputSample& s, std::int64_t wall_send_ns, Codec& codec) {
-  AgentOutput& m = codec.output;
+void append_output(const OutputSample& s, Codec& codec) {
+  AgentOutput& m = *codec.outputs.add_samples();  // reuses a cleared sample once warm
   m.set_sender(s.sender);
   m.set_step(s.step);
   m.set_send_time(s.send_time);
-  m.set_wall_send_ns(wall_send_ns);
   put(s.r, m.mutable_r());
   put(s.x, m.mutable_x());
   m.mutable_hears()->Clear();
   for (int i = 0; i < s.hears_count; ++i) m.add_hears(static_cast<std::uint32_t>(s.hears[i]));
-  codec.buffer.reserve(max_output_bytes(kMaxTaskDim));  // no reallocation as the step's varint grows
-  return serialize(m, codec);
+}
+
+int output_batch_size(const Codec& codec) { return codec.outputs.samples_size(); }
+
+std::span<const std::uint8_t> encode_outputs(std::int64_t wall_send_ns, Codec& codec) {
+  for (AgentOutput& m : *codec.outputs.mutable_samples()) m.set_wall_send_ns(wall_send_ns);
+  // No reallocation as the steps' varints grow.
+  codec.buffer.reserve(max_batch_bytes(kMaxTaskDim, static_cast<int>(kMaxOutputBatch)));
+  const auto bytes = serialize(codec.outputs, codec);
+  codec.outputs.mutable_samples()->Clear();
+  return bytes;
+}
+
+std::span<const std::uint8_t> encode_output(const OutputSample& s, std::int64_t wall_send_ns, Codec& codec) {
+  assert(output_batch_size(codec) == 0 && "a batch is under way in this codec");
+  append_output(s, codec);
+  return encode_outputs(wall_send_ns, codec);
 }
 
 void append_step(const tasksync::StepTelemetry& s, Codec& codec) {

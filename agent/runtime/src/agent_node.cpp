@@ -1,31 +1,25 @@
 #include "tasksync/runtime/agent_node.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
 
 namespace tasksync {
 
-std::size_t history_capacity(const Scenario& s) {
-  double total_delay = 0.0;
-  for (const LinkSpec& l : s.links) {
-    total_delay += l.model.max_delay() + (l.buffer ? l.buffer->playout_delay : 0.0);
-  }
-  return static_cast<std::size_t>(std::ceil(total_delay / s.dt)) + 2 * s.agents.size() + 4;
-}
-
-AgentNode::AgentNode(const Scenario& scenario, int index, bool joining)
-    : scenario_(scenario), index_(index), core_(scenario.agents[index], scenario.substeps), in_graph_(!joining) {
+AgentNode::AgentNode(const Scenario& scenario, int index, Pacing pacing, bool joining)
+    : scenario_(scenario),
+      index_(index),
+      bounds_(scenario, pacing, index),
+      core_(scenario.agents[index], scenario.substeps),
+      in_graph_(!joining) {
   const CommunicationGraph graph = scenario.graph();
   const std::vector<int>& incoming = graph.incoming(index);
   if (incoming.size() > static_cast<std::size_t>(kMaxIncomingLinks)) {
     throw std::invalid_argument("agent " + std::to_string(id()) + ": more than " +
                                 std::to_string(kMaxIncomingLinks) + " incoming links");
   }
-  const std::size_t capacity = history_capacity(scenario);
   links_.reserve(incoming.size());
   for (const int l : incoming) {
-    links_.emplace_back(scenario, l, capacity, joining);
+    links_.emplace_back(scenario, l, bounds_.history_capacity(scenario.links[l]), joining);
     inputs_.push_back({VecX::Zero(scenario.trajectory.dim()), scenario.links[l].d * scenario.links[l].d, 0.0});
   }
 }

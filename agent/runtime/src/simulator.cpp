@@ -23,7 +23,7 @@ SimulationResult run_simulation(const Scenario& s, const std::filesystem::path& 
   RunRecorder recorder(s, out_dir);
   std::vector<std::unique_ptr<AgentNode>> nodes;
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
-    nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i)));
+    nodes.push_back(std::make_unique<AgentNode>(s, static_cast<int>(i), Pacing::kLockStep));
   }
   std::vector<OutputSample> outputs(nodes.size());
   std::vector<StepTelemetry> telemetry(nodes.size());

@@ -78,8 +78,12 @@ class AgentProcess {
   bool step(long k);
   /// Real-time clock: sleeps to step k's absolute deadline and notes how late it woke.
   void sleep_until_period(long k);
-  /// Virtual clock: waits on the transport until step k's inputs have arrived; false on failure.
+  /// Virtual clock: takes the neighbours' samples only when step k's inputs have not arrived,
+  /// publishing the outputs held back first, and waits until they have; false on failure.
   bool wait_for_inputs(long k);
+  /// Publishes the outputs held back (a batch); false (failed) when the transport had no room.
+  /// `k`: the step, for the message.
+  bool publish_outputs(long k);
   /// Takes control messages and answers a pending clock probe.
   void take_control();
   void publish_telemetry_batch();
@@ -88,6 +92,7 @@ class AgentProcess {
   /// A neighbour DDS has seen gone for longer than the virtual clock's grace, named; "" else.
   std::string lost_neighbour();
   void fail(const std::string& why);
+  Pacing pacing() const { return realtime_ ? Pacing::kRealtime : Pacing::kVirtual; }
   bool should_stop() const;
   std::chrono::steady_clock::time_point deadline() const { return std::chrono::steady_clock::now() + options_.timeout; }
 
@@ -104,6 +109,8 @@ class AgentProcess {
   std::unique_ptr<AgentNode> node_;
   std::unique_ptr<OutputSink> outputs_;
   int out_degree_;
+  /// Outputs per message: 1 in real time, output_batch_steps under the virtual clock.
+  int batch_steps_;
   wire::Codec codec_;
   wire::AgentReport report_;
   bool ready_sent_ = false;

@@ -5,6 +5,7 @@
 // the agent node, and so the controller, only ever sees samples that passed. The DDS sinks of
 // the agent and the coordinator and the fuzz target (tests/fuzz) all go through these classes.
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -16,25 +17,36 @@
 
 namespace tasksync::wire {
 
-/// Bytes an AgentOutput of task dimension m may take: its longest valid encoding
-/// (max_output_bytes) plus 64 bytes for fields a later version may add.
+/// Bytes an OutputBatch of task dimension m may take: the longest valid encoding of a full batch
+/// (max_batch_bytes of kMaxOutputBatch samples) plus 64 bytes for fields a later version may add.
 std::size_t output_size_cap(int task_dim);
 /// Bytes a RunControl may take (ids and reasons are short strings).
 inline constexpr std::size_t kControlSizeCap = 1024;
 
+/// What became of one message (an OutputBatch): dropped whole before its samples are looked at,
+/// or sample by sample.
 struct OutputVerdict {
   int slot = -1;                       ///< incoming link (AgentNode::links()); -1: no in-neighbour's key
-  std::optional<SampleReject> reject;  ///< why it was dropped; empty: accepted
+  int filed = 0;                       ///< samples accepted and filed on the link
+  int dropped = 0;                     ///< drops counted: 1 for the whole message, or one per sample
+  std::optional<SampleReject> reject;  ///< why the last drop was dropped; empty: all accepted
   bool accepted() const { return !reject; }
 };
 
-/// The gate in front of one agent's node: checks each arriving output against the incoming link
-/// its envelope key names (known sender that is a neighbour, size cap before parsing, the task
-/// dimension, finite values within wire.max_abs_value, a positive wall stamp, a step within the
-/// run and within reach of this agent's own step, step and send time after the link's newest
-/// sample, and send time = step * dt), then files what passes into the node. Per-link state
-/// (newest sample, drops by reason, latency) lives on the node's IncomingLink; the validator
-/// keeps only what belongs to no link.
+/// One accepted sample as decoded, and the wall stamp it carried.
+struct AcceptedOutput {
+  OutputSample sample;
+  std::int64_t wall_send_ns = 0;
+};
+
+/// The gate in front of one agent's node: checks each arriving message against the incoming link
+/// its envelope key names (known sender that is a neighbour, size cap before parsing, 1 to
+/// kMaxOutputBatch samples), then each sample in it (the sender, the task dimension, finite
+/// values within wire.max_abs_value, a positive wall stamp, a step within the run and within
+/// reach of this agent's own step, step and send time after the link's newest sample, and send
+/// time = step * dt), and files what passes into the node, in order. Per-link state (newest
+/// sample, drops by reason, latency) lives on the node's IncomingLink; the validator keeps only
+/// what belongs to no link.
 class OutputValidator {
  public:
   /// @param node the receiving agent. The scenario and the node must outlive the validator.
@@ -42,23 +54,23 @@ class OutputValidator {
   OutputValidator(const Scenario& scenario, AgentNode& node, std::FILE* log = stderr);
 
   /// Checks one message received with envelope key `key` and taken at `taken_ns`
-  /// (CLOCK_REALTIME). Accepted: the sample is filed on its link (AgentNode::receive) with its
-  /// publish-to-take latency, and sample() holds it as decoded. Dropped: counted on its link
-  /// (IncomingLink::reject), or as unattributed when the key names no in-neighbour, and maybe
-  /// logged.
+  /// (CLOCK_REALTIME). Each accepted sample is filed on its link (AgentNode::receive) with its
+  /// publish-to-take latency, and accepted() holds it as decoded. Each drop is counted on the
+  /// link (IncomingLink::reject), or as unattributed when the key names no in-neighbour, and
+  /// maybe logged.
   OutputVerdict admit(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t taken_ns);
 
-  /// The sample accepted last, and the wall stamp it carried.
-  const OutputSample& sample() const { return sample_; }
-  std::int64_t sample_wall_send_ns() const { return message_.wall_send_ns(); }
+  /// The samples the last admit() accepted, in order.
+  std::span<const AcceptedOutput> accepted() const { return std::span(accepted_).first(accepted_count_); }
   std::size_t size_cap() const { return size_cap_; }
   /// Drops keyed by no in-neighbour (unknown_sender, not_neighbour): no link to count them on.
   const RejectCounts<SampleReject>& rejected_unattributed() const { return unattributed_; }
 
  private:
-  /// Every check after parsing; empty when the parsed message is acceptable on `link`.
-  std::optional<SampleReject> check_fields(const IncomingLink& link, std::uint32_t key) const;
-  OutputVerdict drop(int slot, SampleReject reason, std::uint32_t key, std::size_t size);
+  /// Every check of one parsed sample; empty when it is acceptable on `link`.
+  std::optional<SampleReject> check_fields(const AgentOutput& m, const IncomingLink& link, std::uint32_t key) const;
+  /// Counts and maybe logs one drop, into `verdict`.
+  void drop(OutputVerdict& verdict, SampleReject reason, std::uint32_t key, std::size_t size);
 
   const Scenario& scenario_;
   AgentNode& node_;
@@ -66,11 +78,11 @@ class OutputValidator {
   std::FILE* log_file_;
   std::size_t size_cap_;
   int task_dim_;
-  long max_lead_;  ///< steps a neighbour may be ahead of this agent (history_capacity)
   RejectCounts<SampleReject> unattributed_;
   RejectLog<SampleReject> log_;
-  AgentOutput message_;  ///< reused: parsing does not allocate once warm
-  OutputSample sample_;
+  OutputBatch message_;  ///< reused: parsing does not allocate once warm
+  std::array<AcceptedOutput, kMaxOutputBatch> accepted_;
+  std::size_t accepted_count_ = 0;
 };
 
 /// Checks run-control messages of one run: size cap, parse, a known kind, the run id, and the

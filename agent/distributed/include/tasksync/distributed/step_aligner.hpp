@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <span>
 #include <utility>
 #include <vector>
@@ -23,7 +24,8 @@ class StepAligner {
   using Record = std::function<void(std::span<const StepTelemetry>)>;
 
   /// @param realtime under the real-time clock a step is also given up on once the newest step
-  ///        heard is a second ahead of it; under the virtual clock only when the ring is full.
+  ///        heard is a second ahead of it; under the virtual clock only when the ring is full,
+  ///        and there it spans the whole run.
   /// @param lost_after while resuming, how long after the first step heard the agents not heard
   ///        from are taken to be down (real time).
   StepAligner(const Scenario& scenario, bool realtime, SteadyClock::duration lost_after, Record record);
@@ -57,15 +59,28 @@ class StepAligner {
   const std::vector<std::vector<std::pair<double, double>>>& gaps() const { return gaps_; }
 
  private:
+  /// One pending step: every agent's telemetry of it, and which arrived.
+  struct Row {
+    std::vector<StepTelemetry> steps;  ///< per agent, scenario order
+    std::vector<bool> has;             ///< per agent: its step arrived
+    std::size_t filled = 0;            ///< agents arrived
+  };
   bool resume_from(const StepTelemetry& step, int agent, SteadyClock::time_point now);
+  /// The row of `step`, taken from the spares (or made) when the step has none yet.
+  Row& row(long step);
+  /// Every agent's telemetry of `step` arrived.
+  bool complete(long step) const;
+  /// Gives the row of `step` back to the spares.
+  void release(long step);
   void record_next();
 
   const Scenario& s_;
   Record record_;
   std::size_t n_, capacity_;
-  std::vector<StepTelemetry> slots_;  ///< capacity_ steps of n_ agents, indexed by step % capacity_
-  std::vector<bool> has_;             ///< per slot: its agent's step arrived
-  std::vector<std::size_t> filled_;   ///< per ring step: agents arrived
+  /// By step % capacity_: the pending steps. Rows exist only for steps something arrived for, so
+  /// memory follows the agents' actual spread, not the bound the ring is sized for.
+  std::vector<std::unique_ptr<Row>> ring_;
+  std::vector<std::unique_ptr<Row>> spare_;  ///< rows of recorded steps, for reuse
   std::vector<SteadyClock::time_point> last_heard_;  ///< per agent: its newest telemetry
   std::vector<bool> finished_;                 ///< per agent: its final report arrived
   std::vector<std::vector<std::pair<double, double>>> gaps_;

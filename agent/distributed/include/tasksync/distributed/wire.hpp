@@ -16,7 +16,7 @@ namespace tasksync::wire {
 
 /// Reused buffers, so that encoding in the control step does not allocate once warm.
 struct Codec {
-  AgentOutput output;
+  OutputBatch outputs;
   Telemetry telemetry;
   std::vector<std::uint8_t> buffer;
 };
@@ -26,7 +26,19 @@ struct Codec {
 constexpr std::size_t max_output_bytes(int task_dim) {
   return 41 + 16 * static_cast<std::size_t>(task_dim) + 2 + 5 * static_cast<std::size_t>(kMaxIncomingLinks);
 }
+/// The longest encoding of an OutputBatch of `samples` outputs: each with its tag and length.
+constexpr std::size_t max_batch_bytes(int task_dim, int samples) {
+  return static_cast<std::size_t>(samples) * (max_output_bytes(task_dim) + 3);
+}
 
+/// Appends one output to the batch being built in `codec`.
+void append_output(const OutputSample& sample, Codec& codec);
+/// Outputs appended since the last encode_outputs().
+int output_batch_size(const Codec& codec);
+/// Serializes the batch, every sample stamped `wall_send_ns` (when it is published), and starts a
+/// new one.
+std::span<const std::uint8_t> encode_outputs(std::int64_t wall_send_ns, Codec& codec);
+/// One output alone, as a batch of one (real time); no batch may be under way in `codec`.
 std::span<const std::uint8_t> encode_output(const OutputSample& sample, std::int64_t wall_send_ns, Codec& codec);
 
 /// Steps of telemetry per DDS sample: 20 ms of delay to the coordinator's view, 20x fewer samples.

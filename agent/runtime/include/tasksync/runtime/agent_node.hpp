@@ -9,6 +9,7 @@
 
 #include "tasksync/runtime/agent_core.hpp"
 #include "tasksync/runtime/incoming_link.hpp"
+#include "tasksync/runtime/step_bounds.hpp"
 
 namespace tasksync {
 
@@ -35,11 +36,14 @@ struct StepTelemetry {
 class AgentNode {
  public:
   /// @param index the agent's position in scenario.agents. The scenario must outlive the node.
+  /// @param pacing how the agents' steps are paced, which sizes each link's history (StepBounds)
   /// @param joining the agent (re)starts into a running group: its neighbours are readmitted
   /// like a returning neighbour (LinkHealth).
-  AgentNode(const Scenario& scenario, int index, bool joining = false);
+  AgentNode(const Scenario& scenario, int index, Pacing pacing, bool joining = false);
 
   int index() const { return index_; }
+  /// How far ahead of this agent each neighbour may be, and what its links hold.
+  const StepBounds& bounds() const { return bounds_; }
   int id() const { return core_.id(); }
   const AgentCore& core() const { return core_; }
   /// The incoming links, in scenario order (CommunicationGraph::incoming): "slot" is an index
@@ -76,6 +80,7 @@ class AgentNode {
  private:
   const Scenario& scenario_;
   int index_;
+  StepBounds bounds_;
   AgentCore core_;
   std::vector<IncomingLink> links_;
   std::vector<NeighbourOutput> inputs_;  ///< per incoming link: what tau_i reads
@@ -83,9 +88,5 @@ class AgentNode {
   bool in_graph_;             ///< false while a joining node is still off its path
   long step_ = -1;
 };
-
-/// Capacity of each link's sample history: enough for any agent's lead over another (bounded by
-/// the delays along a path) plus the longest delay, so a needed sample is never overwritten.
-std::size_t history_capacity(const Scenario& scenario);
 
 }  // namespace tasksync

@@ -47,7 +47,7 @@ struct LinkRead {
 class IncomingLink {
  public:
   /// @param link index into scenario.links; the scenario must outlive the link.
-  /// @param capacity samples kept (history_capacity)
+  /// @param capacity samples kept (StepBounds::history_capacity)
   /// @param joining the receiver (re)starts into a running group (LinkHealth)
   IncomingLink(const Scenario& scenario, int link, std::size_t capacity, bool joining);
 
