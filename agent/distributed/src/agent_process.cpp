@@ -397,10 +397,16 @@ int run_agent(const ProcessOptions& options, int id) {
 
   transport::DdsOptions dds = dds_options(options, kAgentWrites, kAgentReads);
   dds.output_sender = static_cast<std::uint32_t>(id);
-  // Failure detection (docs/reliability.md): liveliness under both clocks, the deadline only in
-  // real time, where samples come at the period.
-  dds.output_liveliness_lease = scenario.failure.liveliness_lease;
-  if (options.clock == Clock::kRealtime) dds.output_deadline = scenario.failure.deadline;
+  // Failure detection (docs/reliability.md), in real time only: the liveliness lease and the
+  // deadline. Cyclone asserts an AUTOMATIC lease through the participant's message writer, to
+  // every participant of the domain, matched or not: at a 0.25 s lease that is O(N^2) packets,
+  // about 60 000 a second at N = 64, which starves discovery on a small host. The virtual clock
+  // needs liveliness only to end a wait that can no longer succeed: there a dead neighbour is
+  // seen when DDS forgets its participant (kParticipantLease).
+  if (options.clock == Clock::kRealtime) {
+    dds.output_liveliness_lease = scenario.failure.liveliness_lease;
+    dds.output_deadline = scenario.failure.deadline;
+  }
   const CommunicationGraph graph = scenario.graph();
   for (const int link : graph.incoming(index)) {
     dds.output_subscriptions.push_back(static_cast<std::uint32_t>(scenario.agents[scenario.links[link].from].id));

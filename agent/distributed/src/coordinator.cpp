@@ -4,6 +4,7 @@
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -25,12 +26,15 @@ constexpr std::int64_t kRealtimeStartLeadNs = 500'000'000;
 }  // namespace
 
 ReadySink::ReadySink(const Scenario& scenario, const std::string& run_id, bool realtime)
-    : validator(scenario, run_id, realtime, "coordinator"), s_(scenario), ready_(scenario.agents.size()) {}
+    : validator(scenario, run_id, realtime, "coordinator"), s_(scenario), ready_at_(scenario.agents.size()) {}
 
 void ReadySink::on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) {
   wire::RunControl m;
   if (!validator.check(key, bytes, m)) return;
-  if (m.kind() == wire::RunControl::READY) ready_[wire::agent_index(s_, m.agent())] = true;  // a known agent
+  if (m.kind() == wire::RunControl::READY) {
+    auto& at = ready_at_[wire::agent_index(s_, m.agent())];  // a known agent
+    if (!at) at = std::chrono::steady_clock::now();
+  }
   if (m.kind() == wire::RunControl::RUNNING) {
     running = true;
     running_start_wall_ns = m.start_wall_ns();
@@ -39,8 +43,8 @@ void ReadySink::on_message(std::uint32_t key, std::span<const std::uint8_t> byte
 
 std::string ReadySink::missing() const {
   std::string out;
-  for (std::size_t i = 0; i < ready_.size(); ++i) {
-    if (!ready_[i]) out += (out.empty() ? "" : ", ") + std::to_string(s_.agents[i].id);
+  for (std::size_t i = 0; i < ready_at_.size(); ++i) {
+    if (!ready_at_[i]) out += (out.empty() ? "" : ", ") + std::to_string(s_.agents[i].id);
   }
   return out;
 }
@@ -53,6 +57,7 @@ Coordinator::Coordinator(const Scenario& scenario, const ProcessOptions& options
       clocks_(scenario.agents.size()) {}
 
 int Coordinator::run(SteadyClock::time_point wall_start) {
+  wall_start_ = wall_start;
   wait_for_agents();
   start();
   collect();
@@ -81,6 +86,19 @@ void Coordinator::wait_for_agents() {
       return;
     }
   }
+  if (ready_.missing().empty()) report_discovery();
+}
+
+void Coordinator::report_discovery() const {
+  std::vector<double> ready_s;
+  for (const auto& at : ready_.ready_at()) ready_s.push_back(seconds_since_start(*at));
+  std::sort(ready_s.begin(), ready_s.end());
+  std::fprintf(stderr, "coordinator: %zu agents READY %.3f s (first) / %.3f s (median) / %.3f s (last) after "
+               "this process started\n", ready_s.size(), ready_s.front(), ready_s[ready_s.size() / 2], ready_s.back());
+}
+
+double Coordinator::seconds_since_start(SteadyClock::time_point t) const {
+  return std::chrono::duration<double>(t - wall_start_).count();
 }
 
 void Coordinator::start() {
@@ -97,8 +115,12 @@ void Coordinator::start() {
   std::vector<std::uint32_t> ids;
   for (const AgentSpec& a : s_.agents) ids.push_back(static_cast<std::uint32_t>(a.id));
   try {
+    const auto probes_began = SteadyClock::now();
     clocks_ = probe_clocks(net_, options_.run_id, ready_.validator, ids);
     probed_ = true;
+    std::fprintf(stderr, "coordinator: clock probes took %.3f s, START %.3f s after this process started\n",
+                 std::chrono::duration<double>(SteadyClock::now() - probes_began).count(),
+                 seconds_since_start(SteadyClock::now()));
     std::string offsets;
     for (std::size_t i = 0; i < ids.size(); ++i) {
       char text[96];

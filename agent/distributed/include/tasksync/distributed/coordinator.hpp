@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ class ReadySink final : public transport::Sink {
   void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes) override;
   /// The ids of the agents not ready, comma separated; empty when all are.
   std::string missing() const;
+  /// When each agent's READY was taken, in scenario order [steady clock]; unset while not.
+  const std::vector<std::optional<std::chrono::steady_clock::time_point>>& ready_at() const { return ready_at_; }
 
   wire::ControlValidator validator;  ///< also checks the clock probe's replies
   /// An agent says the group runs already: this coordinator was restarted and resumes.
@@ -33,7 +36,7 @@ class ReadySink final : public transport::Sink {
 
  private:
   const Scenario& s_;
-  std::vector<bool> ready_;
+  std::vector<std::optional<std::chrono::steady_clock::time_point>> ready_at_;
 };
 
 /// One run as the coordinator sees it, in phases over any transport: wait for the agents (or
@@ -59,6 +62,9 @@ class Coordinator {
 
  private:
   void wait_for_agents();
+  /// When the agents' READYs came, on stderr: the discovery time of the group.
+  void report_discovery() const;
+  double seconds_since_start(SteadyClock::time_point t) const;
   void start();
   void collect();
   /// The failure that agents `lost` (scenario indices) never sent their final report.
@@ -81,6 +87,7 @@ class Coordinator {
   std::string status_;      ///< "ok", "failed" or "incomplete", as STOP said
   std::vector<ClockEstimate> clocks_;
   std::int64_t start_wall_ns_ = 0;
+  SteadyClock::time_point wall_start_;  ///< when this process started
 };
 
 /// @return exit status: 0 done; 1 the run failed or was interrupted (summary.json still written,
