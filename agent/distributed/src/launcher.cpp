@@ -3,9 +3,11 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -40,8 +42,11 @@ std::string self_path() {
 }
 
 /// Starts argv as a child that the kernel sends SIGTERM when this launcher dies, however it dies
-/// (PR_SET_PDEATHSIG, kept across exec), so a SIGKILLed launcher leaves nothing running.
-pid_t spawn(const std::vector<std::string>& argv) {
+/// (PR_SET_PDEATHSIG, kept across exec), so a SIGKILLed launcher leaves nothing running. The
+/// child joins process group `group` (0: a new one, led by it), which the launcher signals as a
+/// whole: so what a child starts (a wrapper's own children) is signalled too, and a terminal's
+/// Ctrl-C reaches the launcher alone, which passes it on once.
+pid_t spawn(const std::vector<std::string>& argv, pid_t group) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -53,13 +58,14 @@ pid_t spawn(const std::vector<std::string>& argv) {
   if (pid == 0) {
     // Only async-signal-safe calls until exec. A launcher gone before the prctl took effect would
     // never send the signal: then leave at once.
-    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(127);
+    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent || setpgid(0, group) != 0) _exit(127);
     execvp(args[0], args.data());
     const int error = errno;
     (void)!write(exec_error[1], &error, sizeof error);
     _exit(127);
   }
   close(exec_error[1]);
+  setpgid(pid, group == 0 ? pid : group);  // as the child does: whichever runs first, no signal misses it
   int error = 0;
   const ssize_t got = read(exec_error[0], &error, sizeof error);
   close(exec_error[0]);
@@ -94,9 +100,11 @@ bool reap(std::vector<Child>& children) {
   return any;
 }
 
-void signal_all(std::vector<Child>& children, int sig) {
-  for (Child& c : children) {
-    if (!c.done) kill(c.pid, sig);
+/// Signals the children's process group, led by the first (the coordinator; the group outlives
+/// its leader), while a child runs: a group with no member left may have its number reused.
+void signal_all(const std::vector<Child>& children, int sig) {
+  if (std::any_of(children.begin(), children.end(), [](const Child& c) { return !c.done; })) {
+    kill(-children.front().pid, sig);
   }
 }
 
@@ -127,11 +135,25 @@ void stop_all(std::vector<Child>& children) {
   }
 }
 
+/// The soft limit of open files up to the hard one, for this launcher and (inherited) every
+/// child: a Cyclone participant holds a few sockets and a pipe each, the coordinator one
+/// telemetry stream per agent, and the 1024 some systems set as the soft limit is near.
+void raise_open_file_limit() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_NOFILE, &limit) == 0 && limit.rlim_cur < limit.rlim_max) {
+    limit.rlim_cur = limit.rlim_max;
+    setrlimit(RLIMIT_NOFILE, &limit);
+  }
+}
+
 }  // namespace
 
 int run_launcher(const LaunchOptions& o) {
   const Scenario scenario = load_scenario(o.process.scenario_file, o.process.overrides);  // bad input: exit 2
   check_security_material(scenario);  // a bad file stops the run before any process starts (exit 2)
+  // Every process of the run takes a participant index on this host (exit 2 if too few).
+  check_participant_indices(o.process, static_cast<int>(scenario.agents.size()) + 1);
+  raise_open_file_limit();
   const std::string self = self_path();
 
   struct sigaction action {};
@@ -148,13 +170,13 @@ int run_launcher(const LaunchOptions& o) {
     for (const std::string& a : common_args(o.process)) argv.push_back(a);
     argv.insert(argv.end(), {"--out", o.out_dir.string()});
     if (o.process.status_port >= 0) argv.insert(argv.end(), {"--status-port", std::to_string(o.process.status_port)});
-    children.push_back({"coordinator", spawn(argv)});
+    children.push_back({"coordinator", spawn(argv, 0)});
     for (const AgentSpec& agent : scenario.agents) {
       std::vector<std::string> args = wrapper;
       args.insert(args.end(), {self, "agent"});
       for (const std::string& a : common_args(o.process)) args.push_back(a);
       args.insert(args.end(), {"--id", std::to_string(agent.id)});
-      children.push_back({"agent " + std::to_string(agent.id), spawn(args)});
+      children.push_back({"agent " + std::to_string(agent.id), spawn(args, children.front().pid)});
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tasksync run: %s\n", e.what());
