@@ -3,7 +3,7 @@
      to 127.0.0.1. Left to itself Cyclone DDS picks the external interface and multicasts on it.
      MaxAutoParticipantIndex: Cyclone's default allows 9 processes per host; a run needs N + 1
      (`tasksync run` refuses an N this cannot serve): 140 serves 128 agents, the coordinator and
-     tools. Each participant's unicast SPDP goes to every port of the range (docs/transport.md).
+     11 tools. Each participant's unicast SPDP goes to every port of the range (docs/transport.md).
      HeartbeatInterval 1 s (Cyclone: 100 ms): every reliable writer, discovery's own among them,
      heartbeats each reader that has not acknowledged; with N processes that is O(N^2) packets,
      and at N = 64 discovery took 84-144 s at 100 ms, 24 s at 1 s (docs/transport.md). -->

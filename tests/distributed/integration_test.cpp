@@ -246,6 +246,41 @@ TEST(Distributed, DdsConfigsByNameAndUnsetVariablesNamed) {
       << r.output;
 }
 
+// A config that cannot give each of the N + 1 processes a participant index on this host is
+// refused before anything starts, naming the config and its limit: the 4-agent scenario needs 5.
+TEST(Distributed, ConfigWithTooFewParticipantIndicesRefused) {
+  const test::TempDir dir;
+  const std::string scenario = scenario_path("paper-sim-delay25.yaml") + " --set duration=0.2";
+  // Loopback only, as the built-in config; the index range as given.
+  const auto config = [&](const std::string& name, const std::string& index, const std::string& max) {
+    return dir.write(name, "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
+                           "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+                           "<ParticipantIndex>" + index + "</ParticipantIndex>" + max +
+                               "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>");
+  };
+  const std::string four = config("four.xml", "auto", "<MaxAutoParticipantIndex>4</MaxAutoParticipantIndex>");
+  auto r = run_tasksync("run " + scenario + " --dds-config " + four + " --run-id " + run_id("few"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--dds-config " + four + ": Discovery/MaxAutoParticipantIndex 4 serves 4 processes per "
+                          "host; expected at least 5; 5 tasksync processes share this host"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(processes_mentioning(run_id("few")), 0);
+  const std::string fixed = config("fixed.xml", "7", "");
+  setenv("CYCLONEDDS_URI", ("file://" + fixed).c_str(), 1);
+  r = run_tasksync("run " + scenario);
+  unsetenv("CYCLONEDDS_URI");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("CYCLONEDDS_URI=file://" + fixed + ": Discovery/ParticipantIndex 7 gives every process"),
+            std::string::npos)
+      << r.output;
+  // Five indices serve five processes (the limit is not off by one): the run goes ahead, in a
+  // domain of its own so that other runs on the host take none of the five.
+  const std::string five = config("five.xml", "auto", "<MaxAutoParticipantIndex>5</MaxAutoParticipantIndex>");
+  r = run_tasksync("run " + scenario + " --domain 97 --dds-config " + five + " --out " + (dir.path() / "out").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
 // The coordinator's NTP-style estimate of each agent's clock: on one host the offset is zero, so
 // each estimate lies within its own error bound (half the round trip), and measured latencies
 // are corrected by the offset difference of the link's ends.
@@ -349,6 +384,31 @@ TEST(Distributed, KilledLauncherLeavesNothingRunning) {
   EXPECT_EQ(processes_mentioning(id), 0);
   const nlohmann::json s = test::read_json(dir.path() / "summary.json");
   EXPECT_EQ(s["status"], "incomplete");
+}
+
+// The launcher signals its children's process group, so what they started goes too: here each
+// agent runs under a wrapper that keeps it as its own child. SIGTERM as soon as all are up, while
+// they are still discovering each other, so no STOP of the coordinator ends the agents instead.
+TEST(Distributed, TerminatedLauncherLeavesNoGrandchildRunning) {
+  const test::TempDir dir;
+  const std::string wrapper = dir.write("wrapper.sh", "#!/bin/sh\n\"$@\"\nexit $?\n");
+  std::filesystem::permissions(wrapper, std::filesystem::perms::owner_all);
+  const std::string id = run_id("group");
+  const pid_t pid = start_tasksync({"run", scenario_path("paper-sim-delay25.yaml"), "--clock", "realtime", "--run-id",
+                                     id, "--agent-wrapper", wrapper, "--out", dir.path().string()});
+  ASSERT_GT(pid, 0);
+  for (int tries = 0; tries < 200 && processes_mentioning(id) < 10; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(processes_mentioning(id), 10);  // launcher, coordinator, 4 wrappers, 4 agents
+  kill(pid, SIGTERM);
+  ASSERT_EQ(waitpid(pid, nullptr, 0), pid);
+  // The launcher reaps the wrappers; the agents under them leave on their own signal. An orphan
+  // would wait for START until --timeout (60 s).
+  for (int tries = 0; tries < 100 && processes_mentioning(id) > 0; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(processes_mentioning(id), 0);
 }
 
 TEST(Distributed, AgentThatFailsToStartIsNamed) {

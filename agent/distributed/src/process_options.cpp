@@ -141,10 +141,11 @@ void check_participant_indices(const ProcessOptions& o, int processes) {
       return;  // a value Cyclone itself will judge, e.g. ${VARIABLE}
     }
   }
-  if (processes > max_index + 1) {
+  // Cyclone hands out indices below the maximum: 9 (its default) serves 9 processes, measured.
+  if (processes > max_index) {
     throw ConfigError(config.source + ": Discovery/MaxAutoParticipantIndex " + std::to_string(max_index) +
-                      " serves " + std::to_string(max_index + 1) + " processes per host; expected at least " +
-                      std::to_string(processes - 1) + expected);
+                      " serves " + std::to_string(max_index) + " processes per host; expected at least " +
+                      std::to_string(processes) + expected);
   }
 }
 

@@ -46,7 +46,8 @@ transport::DdsOptions dds_options(const ProcessOptions& options, std::array<bool
 
 /// Refuses (ConfigError, exit 2) a Cyclone config, the one `options` select, that cannot give each
 /// of `processes` processes on one host a participant index: ParticipantIndex auto needs
-/// MaxAutoParticipantIndex + 1 >= processes; a fixed index serves one. "none" has no limit.
+/// MaxAutoParticipantIndex >= processes (Cyclone's indices lie below it); a fixed index serves one.
+/// "none" has no limit.
 void check_participant_indices(const ProcessOptions& options, int processes);
 
 /// Nanoseconds on CLOCK_REALTIME (cross-host stamps) and CLOCK_MONOTONIC (deadlines).
