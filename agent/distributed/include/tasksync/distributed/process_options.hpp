@@ -44,6 +44,12 @@ inline constexpr double kParticipantLease = 5.0;
 transport::DdsOptions dds_options(const ProcessOptions& options, std::array<bool, transport::kChannelCount> write,
                                   std::array<bool, transport::kChannelCount> read);
 
+/// Refuses (ConfigError, exit 2) a Cyclone config, the one `options` select, that cannot give each
+/// of `processes` processes on one host a participant index: ParticipantIndex auto needs
+/// MaxAutoParticipantIndex >= processes (Cyclone's indices lie below it); a fixed index serves one.
+/// "none" has no limit.
+void check_participant_indices(const ProcessOptions& options, int processes);
+
 /// Nanoseconds on CLOCK_REALTIME (cross-host stamps, the transport's arrival stamps) and
 /// CLOCK_MONOTONIC (deadlines).
 using transport::realtime_ns;
