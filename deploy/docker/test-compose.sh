@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The container deployment end to end (ctest label `docker`). Installs docker.io, docker-compose
 # and debootstrap when missing, starts dockerd when no daemon answers, builds the base image when
-# missing (base-image.sh) and the project image (Dockerfile), then runs:
-#  1. docker-compose.yml: the paper's delay scenario (paper-sim-delay25), 4 agents + the
-#     coordinator, host networking, 1 kHz real-time clock. Its summary.json must meet the
-#     convergence criteria of `tasksync run --clock realtime` (tests/distributed/
-#     integration_test.cpp, RealtimeClockConverges).
-#  2. docker-compose.bridge.yml: the same scenario on a bridge network, unicast discovery by
-#     service name, virtual clock. The same criteria, and timeseries.csv byte for byte equal to
-#     `tasksync sim` of the image.
+# missing (base-image.sh) and the project image (Dockerfile), writes each deployment's compose file
+# with compose.py (the agents as `tasksync check --json` of the image reads them), then runs:
+#  1. host networking: the Omni experiment (omni-experiment-delay25, 3 agents + the coordinator),
+#     1 kHz real-time clock. Its summary.json must meet the convergence criteria of `tasksync run
+#     --clock realtime` (tests/distributed/integration_test.cpp, RealtimeClockConverges).
+#  2. bridge networking: eight arms on a ring (fault-ring8, 8 agents + the coordinator), unicast
+#     discovery to the containers' fixed addresses, virtual clock. The same criteria, no step
+#     recorded without its agent, and timeseries.csv byte for byte equal to `tasksync sim` of the
+#     image.
 # Tears down what it started (compose projects, the daemon) on exit, failure or interrupt.
 #
 #   deploy/docker/test-compose.sh [OUT]    as root; OUT keeps the outputs and logs (default: a
@@ -22,7 +23,7 @@ root=$(cd "$here/../.." && pwd)
 export TASKSYNC_IMAGE=${TASKSYNC_IMAGE:-tasksync}
 image=$TASKSYNC_IMAGE
 # The shipped deployment, not one a LAN setting of the caller's environment would make.
-unset TASKSYNC_SCENARIO TASKSYNC_DDS_CONFIG TASKSYNC_IFACE TASKSYNC_PEERS
+unset TASKSYNC_DDS_CONFIG TASKSYNC_IFACE TASKSYNC_PEERS
 
 if [ "$(id -u)" -ne 0 ]; then
   echo "test-compose.sh: skipped: needs root (apt-get, dockerd, debootstrap)" >&2
@@ -83,7 +84,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # ---- the daemon ------------------------------------------------------------------------------------
-rt_runtime=0s
+rt_budget_us=0  # the real-time CPU per second the daemon hands its containers
 if ! docker info >/dev/null 2>&1; then
   daemon_args=(
     # Nothing on the host's network changes: no docker0 bridge, no iptables rules, IP forwarding
@@ -92,10 +93,10 @@ if ! docker info >/dev/null 2>&1; then
     --bridge=none --iptables=false --ip-forward=false
   )
   # Where the kernel budgets real-time CPU per cgroup, containers get none unless the daemon
-  # hands some down: 0.95 s/s for all containers, 0.2 s/s per agent (docker-compose.yml, x-agent).
+  # hands some down: 0.95 s/s for all containers, shared by the agents of a real-time run.
   if [ -e /sys/fs/cgroup/cpu/cpu.rt_runtime_us ]; then
     daemon_args+=(--cpu-rt-runtime=950000)
-    rt_runtime=200ms
+    rt_budget_us=950000
     docker_rt_before=$(cat "$docker_rt" 2>/dev/null || echo 0)
   fi
   echo "starting dockerd ${daemon_args[*]} (log: $out/dockerd.log)"
@@ -110,7 +111,6 @@ if ! docker info >/dev/null 2>&1; then
   done
   docker info >/dev/null 2>&1 || { tail -n 20 "$out/dockerd.log" >&2; fail "dockerd did not answer within 30 s"; }
 fi
-export TASKSYNC_RT_RUNTIME=$rt_runtime
 
 # ---- images ----------------------------------------------------------------------------------------
 "$here/base-image.sh"
@@ -157,6 +157,12 @@ for l in s["links"]:
 latency = [l["network_latency_p50"] for l in s["links"] if l.get("network_latency_p50") is not None]
 if latency:
     print(f"  network latency p50 over links: {min(latency) * 1e6:.0f}..{max(latency) * 1e6:.0f} us")
+if clock == "virtual":
+    # Every step with every agent's telemetry: the virtual clock loses nothing, so a step recorded
+    # without its agent is the coordinator's doing (docs/deploy.md, Containers: Measured).
+    expect(not s["telemetry_gaps"] and s["telemetry_dropped"] == 0,
+           f"telemetry gaps {s['telemetry_gaps']}, {s['telemetry_dropped']} steps taken after they were"
+           " recorded without their agent")
 if clock == "realtime":
     expect(len(s.get("loop", {})) == len(s["agents"]), "loop statistics missing")
     for a, l in sorted(s.get("loop", {}).items()):
@@ -169,16 +175,29 @@ sys.exit(1 if errors else 0)
 PY
 }
 
-# Runs one compose file to its end; outputs and logs in $out/NAME.
+# Writes the compose file of scenario $2 on network $3 and runs it to its end on clock $4;
+# outputs and logs in $out/$1.
 run_compose() {
-  local name=$1 file=$here/$2 project=tasksync-test-$1-$$
-  local dir=$out/$name start=$SECONDS
+  local name=$1 scenario=$root/deploy/scenarios/$2 network=$3 project=tasksync-test-$1-$$
+  local dir=$out/$1 start=$SECONDS
+  local file=$dir/docker-compose.yml
   mkdir -p "$dir"
-  export TASKSYNC_CLOCK=$3 TASKSYNC_OUT=$dir TASKSYNC_RUN_ID=dockertest$name$$
+  "$here/compose.py" "$scenario" --network "$network" -o "$file" || fail "$name: compose.py $2"
+  export TASKSYNC_CLOCK=$4 TASKSYNC_OUT=$dir TASKSYNC_RUN_ID=dockertest$name$$
+  # Each agent's share of the daemon's real-time budget (the kernel refuses a container whose
+  # share would overdraw it): 0.2 s/s, less when many agents share it; none under the virtual
+  # clock, which runs SCHED_OTHER.
+  local agents
+  agents=$(grep -c '^  agent[0-9]*:' "$file")
+  TASKSYNC_RT_RUNTIME=0s
+  if [ "$4" = realtime ] && [ "$rt_budget_us" -gt 0 ]; then
+    TASKSYNC_RT_RUNTIME=$(( rt_budget_us / agents < 200000 ? rt_budget_us / agents : 200000 ))us
+  fi
+  export TASKSYNC_RT_RUNTIME
   export TASKSYNC_STATUS_PORT=$((20000 + ($$ + ${#projects[@]}) % 20000))
   projects+=("$file|$project")
   local compose=(docker-compose -f "$file" -p "$project")
-  echo "== $name: $(basename "$file"), clock $TASKSYNC_CLOCK"
+  echo "== $name: $2, $agents agents, $network networking, clock $TASKSYNC_CLOCK"
   if ! "${compose[@]}" up -d >"$dir/up.log" 2>&1; then
     cat "$dir/up.log" >&2
     "${compose[@]}" logs --no-color >&2
@@ -202,11 +221,11 @@ run_compose() {
   check_summary "$dir/summary.json" "$TASKSYNC_CLOCK" || fail "$name: summary.json does not meet the criteria"
 }
 
-run_compose host docker-compose.yml realtime
-run_compose bridge docker-compose.bridge.yml virtual
+run_compose host omni-experiment-delay25.yaml host realtime
+run_compose bridge fault-ring8.yaml bridge virtual
 # The virtual clock gives the numbers of `tasksync sim`, whatever the network did.
 docker run --rm --network none -v "$root/deploy/scenarios:/etc/tasksync/scenarios:ro" -v "$out/bridge:/out" \
-  "$image" sim /etc/tasksync/scenarios/paper-sim-delay25.yaml --out /out/sim >/dev/null
+  "$image" sim /etc/tasksync/scenarios/fault-ring8.yaml --out /out/sim >/dev/null
 cmp -s "$out/bridge/timeseries.csv" "$out/bridge/sim/timeseries.csv" ||
   fail "bridge: timeseries.csv differs from tasksync sim's"
 echo "  timeseries.csv equal to tasksync sim's"

@@ -1,7 +1,9 @@
-# The container deployment end to end (deploy/docker/test-compose.sh): the images, the paper's
-# delay scenario under docker-compose on host and bridge networks, summary.json against the
-# convergence criteria. As root only (else skipped); minutes, since the image build compiles
-# tasksync once more: `ctest -LE docker` leaves it out.
+# The container deployment end to end (deploy/docker/test-compose.sh): the images, compose files
+# written by deploy/docker/compose.py from the scenario, the Omni experiment (3 agents) on host
+# networking and eight arms on a ring (8 agents) on a bridge network under docker-compose,
+# summary.json against the convergence criteria, the virtual-clock run against `tasksync sim`.
+# As root only (else skipped); minutes, since the image build compiles tasksync once more:
+# `ctest -LE docker` leaves it out.
 add_test(NAME docker_compose
   COMMAND ${PROJECT_SOURCE_DIR}/deploy/docker/test-compose.sh ${CMAKE_CURRENT_BINARY_DIR}/out)
 # RUN_SERIAL: on 2 cores the image build and the 1 kHz agents would disturb, and be disturbed by,
