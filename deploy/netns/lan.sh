@@ -11,8 +11,12 @@ set -euo pipefail
 usage() {
   cat <<'USAGE'
 usage: deploy/netns/lan.sh [options] SCENARIO [-- TASKSYNC_OPTION...]
-  --hosts K          network namespaces (default: one per agent); the agents are placed round-robin
-                     in scenario order (agent i on host ((i - 1) mod K) + 1), the coordinator on host 1
+  --hosts K          network namespaces (default: one per agent); the coordinator runs on host 1
+  --placement round-robin|blocks
+                     how the N agents (scenario order, the k-th from 0) go onto the K hosts:
+                     round-robin (default) puts the k-th on host (k mod K) + 1; blocks puts
+                     consecutive agents together, the k-th on host floor(k K / N) + 1 (blocks of
+                     N/K, sizes differing by at most one); hosts.csv records it
   --out DIR          the coordinator's output directory (default runs/lan-<scenario name>);
                      the network's own records go to DIR/lan/
   --dds CONFIG       Cyclone discovery: multicast (deploy/cyclonedds/lan-multicast.xml, default) or
@@ -33,11 +37,12 @@ USAGE
 die() { echo "lan.sh: $2" >&2; exit "$1"; }
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
-hosts="" out="" dds=multicast scenario="" tasksync_bin=${TASKSYNC_BIN:-$root/build/agent/cli/tasksync}
+hosts="" placement=round-robin out="" dds=multicast scenario="" tasksync_bin=${TASKSYNC_BIN:-$root/build/agent/cli/tasksync}
 rates=() cuts=() passthrough=() block_multicast=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --hosts) hosts=${2:?}; shift 2 ;;
+    --placement) placement=${2:?}; shift 2 ;;
     --out) out=${2:?}; shift 2 ;;
     --dds) dds=${2:?}; shift 2 ;;
     --rate) rates+=("${2:?}"); shift 2 ;;
@@ -52,6 +57,7 @@ while [ $# -gt 0 ]; do
 done
 [ -n "$scenario" ] || { usage >&2; exit 2; }
 case "$dds" in multicast|unicast) ;; *) die 2 "--dds: expected multicast or unicast, got '$dds'" ;; esac
+case "$placement" in round-robin|blocks) ;; *) die 2 "--placement: expected round-robin or blocks, got '$placement'" ;; esac
 [ -x "$tasksync_bin" ] || die 2 "$tasksync_bin: no tasksync binary (build first: deploy/build.sh, or --tasksync FILE)"
 [ "$(id -u)" -eq 0 ] || die 3 "needs root to create network namespaces (sudo $0 ...)"
 
@@ -65,17 +71,32 @@ if [ ${#need[@]} -gt 0 ]; then
     die 3 "cannot install ${need[*]}"
 fi
 
-# The agents, by `tasksync check` (which also rejects a bad scenario before any network exists).
+# The agents, by `tasksync check --json` (which also rejects a bad scenario before any network
+# exists): their ids in scenario order and the scenario's name.
 set_args=()
 for ((i = 0; i < ${#passthrough[@]}; i++)); do
   [ "${passthrough[i]}" != --set ] || [ $((i + 1)) -ge ${#passthrough[@]} ] || set_args+=(--set "${passthrough[i + 1]}")
 done
-check=$("$tasksync_bin" check "$scenario" "${set_args[@]}") || exit 2
-read -r -a agent_ids <<<"$(sed -n 's/^  agent ids: //p' <<<"$check")"
-name=$(sed -n "s/.*ok: scenario '\([^']*\)'.*/\1/p" <<<"$check")
+command -v python3 >/dev/null || die 2 "python3 not found: it reads \`tasksync check --json\`"
+check=$("$tasksync_bin" check "$scenario" "${set_args[@]}" --json) || exit 2
+{ read -r name; read -r -a agent_ids; } < <(python3 -c '
+import json, sys
+c = json.loads(sys.argv[1])
+print(c["name"])
+print(" ".join(str(a["id"]) for a in c["agents"]))' "$check") || die 2 "$scenario: cannot read the JSON of tasksync check"
 [ ${#agent_ids[@]} -gt 0 ] || die 2 "$scenario: no agents"
 hosts=${hosts:-${#agent_ids[@]}}
 [[ "$hosts" =~ ^[0-9]+$ ]] && [ "$hosts" -ge 1 ] && [ "$hosts" -le 200 ] || die 2 "--hosts: expected 1 to 200, got '$hosts'"
+host_of=()  # per agent (scenario order): its host
+for ((k = 0; k < ${#agent_ids[@]}; k++)); do
+  if [ "$placement" = blocks ]; then host_of+=($((k * hosts / ${#agent_ids[@]} + 1))); else host_of+=($((k % hosts + 1))); fi
+done
+# Each process of a host takes its own participant index (the coordinator too, on host 1), and the
+# Cyclone config serves indices 0..MaxAutoParticipantIndex.
+max_index=$(sed -n 's:.*<MaxAutoParticipantIndex>\([0-9]*\)</MaxAutoParticipantIndex>.*:\1:p' "$root/deploy/cyclonedds/lan-$dds.xml")
+busiest=$(printf '%s\n' 1 "${host_of[@]}" | sort -n | uniq -c | sort -rn | awk 'NR == 1 { print $1 }')
+[ -z "$max_index" ] || [ "$busiest" -le $((max_index + 1)) ] ||
+  die 2 "--hosts $hosts: $busiest processes on one host, lan-$dds.xml serves $((max_index + 1)) (MaxAutoParticipantIndex $max_index): more hosts"
 
 # Validate impairments before building anything.
 for r in "${rates[@]}"; do
@@ -159,8 +180,8 @@ for ((h = 1; h <= hosts; h++)); do
   # packet to itself, and a host that drops its own multicast never exits.
   [ "$block_multicast" -eq 0 ] || net ip netns exec "$bridge_ns" bridge link set dev "p$h" mcast_flood off
   placed=""
-  for ((i = 0; i < ${#agent_ids[@]}; i++)); do
-    [ $((i % hosts + 1)) -ne "$h" ] || placed="$placed ${agent_ids[i]}"
+  for ((k = 0; k < ${#agent_ids[@]}; k++)); do
+    [ "${host_of[k]}" -ne "$h" ] || placed="$placed ${agent_ids[k]}"
   done
   echo "$h,$ns,$(address $h),${placed# }" >>"$records/hosts.csv"
 done
@@ -190,11 +211,11 @@ start() {  # start HOST LOG ROLE ARGS...: one tasksync process on a host, in the
   pids+=($!)
   roles+=("$role")
 }
-echo "lan.sh: $hosts hosts on bridge 10.77.0.0/24 (namespaces $tag-*), $dds discovery, run id $run_id"
+echo "lan.sh: ${#agent_ids[@]} agents on $hosts hosts ($placement) on bridge 10.77.0.0/24 (namespaces $tag-*), $dds discovery, run id $run_id"
 start 1 "$records/coordinator.log" "coordinator" coordinator "$scenario" --out "$out" "${common[@]}"
-for ((i = 0; i < ${#agent_ids[@]}; i++)); do
-  id=${agent_ids[i]}
-  start $((i % hosts + 1)) "$records/agent-$id.log" "agent $id (host $((i % hosts + 1)))" agent "$scenario" --id "$id" "${common[@]}"
+for ((k = 0; k < ${#agent_ids[@]}; k++)); do
+  id=${agent_ids[k]}
+  start "${host_of[k]}" "$records/agent-$id.log" "agent $id (host ${host_of[k]})" agent "$scenario" --id "$id" "${common[@]}"
 done
 
 # Cuts, in scenario time: t = 0 is the wall time the coordinator prints at START (under the

@@ -6,7 +6,9 @@
   check_run.py partition DIR   one link cut for a while mid-run: the cut happened, the agents
                                stayed bounded and re-synchronized after it healed
   check_run.py short DIR       a short run: it completed with every step
-Every mode also checks the clock offsets: the namespaces share one kernel clock, so each
+  check_run.py fleet DIR       32 agents over 8 hosts in blocks, virtual clock: every step of every
+                               agent recorded, each host ran its block of 4
+Every real-time mode also checks the clock offsets: the namespaces share one kernel clock, so each
 estimate must lie within its own error bound, round trip / 2, of zero.
 """
 import csv
@@ -151,9 +153,27 @@ def check_short(directory):
     check_common(s, round(s["duration"] / s["dt"]) + 1)
 
 
+def check_fleet(directory):
+    s = load(directory)
+    steps = round(s["duration"] / s["dt"]) + 1
+    expect(s["status"] == "ok", f"status {s['status']}: {s.get('error')}")
+    expect(s["clock"] == "virtual", f"clock {s['clock']}")
+    expect(s["steps"] == steps, f"steps {s['steps']}, expected {steps}")
+    expect(sorted(map(int, s["agents"])) == list(range(1, 33)), f"agents {sorted(s['agents'])}")
+    expect(not s["telemetry_gaps"], f"steps recorded without their agent: {s['telemetry_gaps']}")
+    expect(s["warnings"] == [], f"warnings {s['warnings']}")
+    for l in s["links"]:
+        expect(l["received"] == steps, f"link {l['from']}->{l['to']}: received {l['received']} of {steps}")
+    # Blocks: agents 4h-3..4h on host h.
+    hosts = rows(f"{directory}/lan/hosts.csv")
+    placed = [h["agents"] for h in hosts]
+    expect(placed == [" ".join(str(a) for a in range(4 * h - 3, 4 * h + 1)) for h in range(1, 9)],
+           f"placement {placed}")
+
+
 if __name__ == "__main__":
     mode, directory = sys.argv[1], sys.argv[2]
-    {"paper": check_paper, "partition": check_partition, "short": check_short}[mode](directory)
+    {"paper": check_paper, "partition": check_partition, "short": check_short, "fleet": check_fleet}[mode](directory)
     for f in failures:
         print(f"FAILED: {f}")
     if failures:
