@@ -62,13 +62,15 @@ def check_scenario(scenario, sets, tasksync):
     else:
         image = os.environ.get("TASKSYNC_IMAGE", "tasksync")
         inside = f"{SCENARIOS_IN_CONTAINER}/{os.path.basename(scenario)}"
-        command = ["docker", "run", "--rm", "--network", "none",
+        command = ["docker", "run", "--rm", "--pull", "never", "--network", "none",
                    "-v", f"{os.path.dirname(scenario)}:{SCENARIOS_IN_CONTAINER}:ro",
                    image, "check", inside, *set_args, "--json"]
     try:
         done = subprocess.run(command, stdout=subprocess.PIPE, text=True)
     except OSError as e:
         fail(f"cannot run {command[0]}: {e.strerror} (--tasksync FILE, or docker and the image)")
+    if done.returncode == 125 and not tasksync:  # docker's own failure, not check's
+        fail(f"docker run {image} failed (above): build the image first, or pass --tasksync FILE")
     if done.returncode != 0:
         sys.exit(done.returncode)
     try:
