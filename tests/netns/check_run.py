@@ -6,7 +6,7 @@
   check_run.py partition DIR   one link cut for a while mid-run: the cut happened, the agents
                                stayed bounded and re-synchronized after it healed
   check_run.py short DIR       a short run: it completed with every step
-  check_run.py fleet DIR       32 agents over 8 hosts in blocks, virtual clock: every step of every
+  check_run.py fleet DIR       32 agents (fleet-ring-16) over 8 hosts in blocks, virtual clock: every step of every
                                agent recorded, each host ran its block of 4
 Every real-time mode also checks the clock offsets: the namespaces share one kernel clock, so each
 estimate must lie within its own error bound, round trip / 2, of zero.
