@@ -2,7 +2,7 @@
 # The netns tests (ctest label netns): deploy/netns/lan.sh across network namespaces, checked by
 # check_run.py. Skips (exit 77) only where namespaces cannot be made: not root, or no `ip` and no
 # way to install it.
-#   netns_test.sh paper|partition|discovery TASKSYNC_BINARY
+#   netns_test.sh paper|partition|discovery|fleet TASKSYNC_BINARY
 set -euo pipefail
 case=$1 tasksync=$2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -40,6 +40,17 @@ case "$case" in
       { echo "FAILED: no discovery failure named in the logs"; exit 1; }
     lan "$scenario" --block-multicast --dds unicast --out "$out/unicast" -- --clock realtime --set duration=2 --timeout 20
     python3 "$here/check_run.py" short "$out/unicast"
+    ;;
+  fleet)  # fleet-ring-16 at 32 agents over 8 hosts, in blocks of 4 (5 participants on host 1),
+          # unicast discovery, virtual clock: every step with every agent, the numbers of `sim`
+    ring="$root/deploy/scenarios/fleet-ring-16.yaml"
+    sets=(--set fleet.count=32 --set duration=2)
+    lan "$ring" --hosts 8 --placement blocks --dds unicast --out "$out/run" -- --clock virtual "${sets[@]}"
+    python3 "$here/check_run.py" fleet "$out/run"
+    "$tasksync" sim "$ring" "${sets[@]}" --out "$out/sim" >/dev/null
+    cmp -s "$out/run/timeseries.csv" "$out/sim/timeseries.csv" ||
+      { echo "FAILED: timeseries.csv differs from tasksync sim's"; exit 1; }
+    echo "fleet: timeseries.csv equal to tasksync sim's"
     ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
