@@ -85,7 +85,7 @@ void BM_ValidateOutput(benchmark::State& bench) {
       bench.ResumeTiming();
     }
     if (!validator->admit(key, encoded[k], kWallNs).accepted()) ++rejected;
-    benchmark::DoNotOptimize(validator->sample().r.data());
+    benchmark::DoNotOptimize(validator->accepted().front().sample.r.data());
     ++k;
   }
   if (rejected > 0) bench.SkipWithError("the validator rejected a sample");
