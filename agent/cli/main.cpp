@@ -234,7 +234,7 @@ int main(int argc, char** argv) {
   tasksync::ProcessOptions process;
   process.run_id.clear();
   std::string clock = "virtual";
-  int timeout_s = 60;
+  int timeout_s = 0;
   auto distributed = [&](CLI::App* cmd) {
     cmd->add_option("scenario", process.scenario_file, "scenario YAML file")->required();
     cmd->add_option("--set", process.overrides, "override a scenario key: key.path=value (repeatable)");
@@ -245,7 +245,7 @@ int main(int argc, char** argv) {
     cmd->add_option("--dds-config", process.dds_config,
                     "Cyclone DDS XML config file, or a deploy/cyclonedds name: loopback, lan-multicast, "
                     "lan-unicast, ... (default: TASKSYNC_DDS_CONFIG, else CYCLONEDDS_URI, else loopback)");
-    cmd->add_option("--timeout", timeout_s, "seconds to wait for peers before failing (default 60)")
+    cmd->add_option("--timeout", timeout_s, "seconds to wait for peers before failing (default 60, or 3 per agent when more)")
         ->check(CLI::PositiveNumber);
   };
   tasksync::LaunchOptions launch_options;
@@ -277,7 +277,9 @@ int main(int argc, char** argv) {
     if (*chk) return check(scenario, overrides, check_as_json);
     if (*rep) return report(report_dirs);
     process.clock = clock == "realtime" ? tasksync::Clock::kRealtime : tasksync::Clock::kVirtual;
-    process.timeout = std::chrono::seconds(timeout_s);
+    process.timeout = timeout_s > 0 ? std::chrono::seconds(timeout_s)
+                                    : tasksync::default_timeout(
+                                          tasksync::load_scenario(process.scenario_file, process.overrides).agents.size());
     if (*run) {
       launch_options.process = process;
       launch_options.out_dir = out;

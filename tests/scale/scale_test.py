@@ -1,40 +1,28 @@
 #!/usr/bin/env python3
-"""128 agent processes and the coordinator on this host over Cyclone DDS on loopback (ctest -L
-scale): `tasksync run --clock virtual` of a 128-agent ring must start (discovery, docs/transport.md),
+"""N agent processes and the coordinator on this host over Cyclone DDS on loopback (ctest -L
+scale): `tasksync run --clock virtual` of a shipped fleet must start (discovery, docs/transport.md),
 finish, and equal `tasksync sim` byte for byte (timeseries.csv) and key for key (summary.json).
 
-  scale_test.py TASKSYNC [N]      N agents (default 128)
+  scale_test.py TASKSYNC SCENARIO N [DURATION]   the fleet with fleet.count=N (DURATION s, default 0.5)
 
-The ring: Table I's four arms repeated (deploy/bench-distributed.sh's ring_scenario), eq. 25,
-a constant 5 ms delay on every link (short: the coordinator's and agents' rings of steps are
-sized by the sum of all links' delays), 0.5 s of scenario time."""
+SCENARIO is a shipped fleet (deploy/scenarios/fleet-ring-16.yaml, fleet-128.yaml): its links
+come from its topology, with the paper-shaped delays it ships with."""
 import json, os, subprocess, sys, tempfile, time
-
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-
-def ring(n, path):
-    """The bench's ring_scenario for n agents, with a 5 ms delay on every link."""
-    generator = subprocess.run(["bash", "-c", f'source <(sed -n "/^ring_scenario() {{/,/^}}/p" '
-                                f'"{ROOT}/deploy/bench-distributed.sh") && ring_scenario {n} "{path}"'],
-                               capture_output=True, text=True)
-    if generator.returncode != 0:
-        sys.exit(f"ring_scenario failed: {generator.stderr}")
-    text = open(path).read()
-    paper_delay = "delay: {offset: 0.6, terms: [{amplitude: 0.5, omega: 0.5}]}"
-    if text.count(paper_delay) != n:
-        sys.exit(f"ring_scenario wrote {text.count(paper_delay)} links with the paper's delay, expected {n}")
-    open(path, "w").write(text.replace(paper_delay, "delay: {offset: 0.005}"))
 
 
 def main():
-    tasksync, n = sys.argv[1], int(sys.argv[2]) if len(sys.argv) > 2 else 128
+    if len(sys.argv) not in (4, 5):
+        sys.exit(__doc__)
+    tasksync, scenario, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+    duration = sys.argv[4] if len(sys.argv) > 4 else "0.5"
     work = tempfile.mkdtemp(prefix="tasksync-scale-")
-    scenario = os.path.join(work, f"ring{n}.yaml")
-    ring(n, scenario)
-    common = ["--set", "duration=0.5"]
+    common = ["--set", f"fleet.count={n}", "--set", f"duration={duration}"]
+    check = subprocess.run([tasksync, "check", scenario, "--json"] + common, capture_output=True, text=True)
+    if check.returncode != 0:
+        sys.exit(f"tasksync check failed ({check.returncode}):\n{check.stderr}")
+    links = len(json.loads(check.stdout)["links"])
     began = time.time()
-    run = subprocess.run([tasksync, "run", scenario, "--clock", "virtual", "--timeout", "240",
+    run = subprocess.run([tasksync, "run", scenario, "--clock", "virtual", "--timeout", "600",
                           "--run-id", f"scale{os.getpid()}", "--out", os.path.join(work, "run")] + common,
                          capture_output=True, text=True)
     run_wall = time.time() - began
@@ -58,9 +46,9 @@ def main():
     a, b = json.loads(read("run", "summary.json")), json.loads(read("sim", "summary.json"))
     if a["status"] != "ok":
         failures.append(f"status {a['status']}: {a.get('error')}")
-    if len(a["agents"]) != n or len(a["links"]) != 2 * n:
+    if len(a["agents"]) != n or len(a["links"]) != links:
         failures.append(f"summary.json has {len(a['agents'])} agents and {len(a['links'])} links, "
-                        f"expected {n} and {2 * n}")
+                        f"expected {n} and {links}")
     # What only a run over DDS has (as Distributed.VirtualClockRunEqualsSim compares).
     for key in ("mode", "wall_seconds", "run_id", "telemetry_invalid", "telemetry_dropped", "rejected", "warnings",
                 "telemetry_gaps", "coordinator_gap", "telemetry_unsent", "live_graph"):
@@ -69,7 +57,7 @@ def main():
     for agent in a["agents"].values():
         for key in ("clock_offset_s", "clock_offset_rtt_s", "clock_offset_exchanges", "clock_offset_warning"):
             agent.pop(key, None)
-    wall_keys = ("dds_deadline_missed", "dds_liveliness_lost", "network_latency_p50", "network_latency_p99",
+    wall_keys = ("dds_deadline_missed", "dds_liveliness_lost", "dds_arrivals_overflowed", "network_latency_p50", "network_latency_p99",
                  "network_latency_max", "clock_offset_correction", "network_latency_corrected_p50",
                  "network_latency_corrected_p99", "network_latency_corrected_max")
     for link in a["links"] + b["links"]:

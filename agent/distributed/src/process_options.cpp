@@ -1,5 +1,7 @@
 #include "tasksync/distributed/process_options.hpp"
 
+#include <algorithm>
+
 #include <time.h>
 
 #include <cstdlib>
@@ -154,6 +156,10 @@ static std::int64_t now_ns(clockid_t clock) {
   clock_gettime(clock, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
+std::chrono::seconds default_timeout(std::size_t agents) {
+  return std::chrono::seconds(std::max<std::size_t>(60, 3 * agents));
+}
+
 std::int64_t monotonic_ns() { return now_ns(CLOCK_MONOTONIC); }
 
 }  // namespace tasksync

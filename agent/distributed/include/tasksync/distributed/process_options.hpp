@@ -27,7 +27,8 @@ struct ProcessOptions {
   /// lan-multicast, lan-unicast, ...); empty: TASKSYNC_DDS_CONFIG (same forms), else
   /// CYCLONEDDS_URI, else loopback.
   std::string dds_config;
-  /// How long to wait for discovery, START, or a neighbour's sample before giving up.
+  /// How long to wait for discovery, START, or a neighbour's sample before giving up
+  /// (default_timeout unless given).
   std::chrono::seconds timeout{60};
   /// Coordinator: serve /status and /metrics on 127.0.0.1 at this port (0: any free one, printed);
   /// -1: no status endpoint.
@@ -43,6 +44,10 @@ inline constexpr double kParticipantLease = 5.0;
 /// Transport options for a process with these roles.
 transport::DdsOptions dds_options(const ProcessOptions& options, std::array<bool, transport::kChannelCount> write,
                                   std::array<bool, transport::kChannelCount> read);
+
+/// --timeout's default for a run of `agents` agents: 60 s, or 3 s per agent when more. Discovery
+/// on one host grows as N^2: 128 agents took 130-160 s to START on 2 cores (docs/transport.md).
+std::chrono::seconds default_timeout(std::size_t agents);
 
 /// Refuses (ConfigError, exit 2) a Cyclone config, the one `options` select, that cannot give each
 /// of `processes` processes on one host a participant index: ParticipantIndex auto needs
