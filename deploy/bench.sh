@@ -8,7 +8,7 @@
 # Then deploy/bench-distributed.sh (raw results in OUT/distributed): the receive path (shim +
 # jitter buffer), `tasksync run` on the virtual clock (4 agents, rings of 8/16/32), the real-time
 # clock's loop lateness and the exchange latency against ddsperf. DISTRIBUTED=0 skips it; its own
-# variables (RUNS_DISTRIBUTED -> its RUNS, RING_SIZES, RT_RUNS, ...) are passed through.
+# variables (RUNS_DISTRIBUTED -> its RUNS, FLEET_SIZES, RT_RUNS, ...) are passed through.
 #
 # By default it builds with deploy/build.sh into build/. BUILD_DIR=DIR builds into DIR instead
 # (same configuration, JOBS parallel jobs, default nproc), e.g. to leave a shared build/ alone.

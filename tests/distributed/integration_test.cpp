@@ -331,9 +331,19 @@ TEST(Distributed, LiveViewServesStatusAndMetrics) {
                                      "realtime", "--run-id", id, "--status-port", std::to_string(port), "--out",
                                      dir.path().string()});
   ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  // Asked once the run is half a second in (discovery takes a varying while before START).
+  const auto seconds_in = [](const std::string& response) {
+    const size_t body = response.find("\r\n\r\n");
+    if (body == std::string::npos) return -1.0;
+    const nlohmann::json live = nlohmann::json::parse(response.substr(body + 4), nullptr, false);
+    return live.is_object() && live.contains("t") && live["t"].is_number() ? live["t"].get<double>() : -1.0;
+  };
+  std::string status;
+  for (int tries = 0; tries < 300 && seconds_in(status) <= 0.5; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    status = http_get(port, "/status");
+  }
   const std::string metrics = http_get(port, "/metrics");
-  const std::string status = http_get(port, "/status");
   const std::string missing = http_get(port, "/nothing");
   int raw = 0;
   ASSERT_EQ(waitpid(pid, &raw, 0), pid);

@@ -402,6 +402,7 @@ def rogue(tasksync, rogue_bin):
         text, _ = p.communicate(timeout=60)
         expect(p.returncode == 0, f"rogue {v} exited with {p.returncode}")
         reports[v] = json.loads(text.strip().splitlines()[-1])
+        print(f"  rogue {v}: {reports[v]}")
     expect(status == 0, f"tasksync run exited with {status} under attack: {output[-2000:]}")
     if status != 0:
         return

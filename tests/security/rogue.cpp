@@ -111,9 +111,9 @@ int main(int argc, char** argv) {
     options.read[static_cast<int>(c)] = true;
   }
   options.output_sender = impersonate;
-  // The agents' readers request the default failure policy's liveliness lease; a writer that
-  // offers less (DDS's default: none) would not even match them.
-  options.output_liveliness_lease = tasksync::FailurePolicy{}.liveliness_lease;
+  // Like the virtual-clock agents it attacks, no liveliness lease on outputs (docs/transport.md,
+  // Many processes on one host): a reader requesting one would not match their writers.
+  options.output_liveliness_lease = 0.0;
   options.output_subscriptions = agents;
   std::unique_ptr<tasksync::transport::DdsTransport> net;
   try {
@@ -163,9 +163,13 @@ int main(int argc, char** argv) {
     ++published;
     sent[what] += count;
   };
-  while (!g_stop && net->matched_readers(Channel::kOutput) - own_matches[kOutput] < wait_readers &&
-         std::chrono::steady_clock::now() < until) {
+  // Attacks begin once the receivers are matched and, to replay, once there is something to
+  // replay: the run may START well after discovery.
+  while (!g_stop && std::chrono::steady_clock::now() < until &&
+         (net->matched_readers(Channel::kOutput) - own_matches[kOutput] < wait_readers ||
+          (attacking("replay") && captured.size() <= kReplayAge))) {
     net->wait(std::chrono::milliseconds(10));
+    if (attacking("replay")) net->take(Channel::kOutput, taken[0]);
   }
   for (long k = 0; !g_stop && std::chrono::steady_clock::now() < until && k != rounds; ++k) {
     if (attacking("forge")) {
