@@ -82,7 +82,7 @@ if want virtual; then
     "max $(sort -g "$out/run_wall_seconds.txt" | tail -n 1))"
   echo "whole process (/usr/bin/time) median: $(cut -d ' ' -f 1 "$out/run_process_seconds.txt" | median) s wall," \
     "user $(cut -d ' ' -f 2 "$out/run_process_seconds.txt" | median) s, sys $(cut -d ' ' -f 3 "$out/run_process_seconds.txt" | median) s (all processes)"
-  echo "target: 20 s scenario in tasksync run <= 0.4 s wall (start-up apart): $run_wall s, $(verdict "$run_wall" 0.4)"
+  echo "target: 20 s scenario in tasksync run <= 0.4 s wall, start-up apart (wall_seconds includes it): $run_wall s, $(verdict "$run_wall" 0.4)"
 fi
 
 # ---- 3. N agents: sim and run --clock virtual -------------------------------------------------
