@@ -420,7 +420,7 @@ int run_agent(const ProcessOptions& options, int id) {
   // Failure detection (docs/reliability.md), in real time only: the liveliness lease and the
   // deadline. Cyclone asserts an AUTOMATIC lease through the participant's message writer, to
   // every participant of the domain, matched or not: at a 0.25 s lease that is O(N^2) packets,
-  // about 60 000 a second at N = 64, which starves discovery on a small host. The virtual clock
+  // about 15 000 a second at N = 64 (docs/transport.md), which starves discovery on a small host. The virtual clock
   // needs liveliness only to end a wait that can no longer succeed: there a dead neighbour is
   // seen when DDS forgets its participant (kParticipantLease).
   if (options.clock == Clock::kRealtime) {

@@ -22,8 +22,8 @@ StepAligner::StepAligner(const Scenario& scenario, bool realtime, SteadyClock::d
                    : scenario.steps() + 1)),
       ring_(capacity_), last_heard_(n_), finished_(n_, false), gaps_(n_), realtime_(realtime),
       lost_after_(lost_after),
-      // Real time gives up on a step after a second (the ring holds more), the virtual clock
-      // when the ring is full.
+      // Real time gives up on a step after a second (the ring holds more); the virtual clock
+      // never does (its ring holds the run), so a step is recorded once every agent sent it.
       lag_(realtime ? std::lround(1.0 / scenario.dt) : static_cast<long>(capacity_)) {}
 
 StepAligner::Row& StepAligner::row(long step) {

@@ -24,8 +24,8 @@ class StepAligner {
   using Record = std::function<void(std::span<const StepTelemetry>)>;
 
   /// @param realtime under the real-time clock a step is also given up on once the newest step
-  ///        heard is a second ahead of it; under the virtual clock only when the ring is full,
-  ///        and there it spans the whole run.
+  ///        heard is a second ahead of it; under the virtual clock never (the ring spans the
+  ///        whole run): only the agents' silence (record_without_silent) records a step without them.
   /// @param lost_after while resuming, how long after the first step heard the agents not heard
   ///        from are taken to be down (real time).
   StepAligner(const Scenario& scenario, bool realtime, SteadyClock::duration lost_after, Record record);
