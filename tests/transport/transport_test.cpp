@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstring>
 #include <initializer_list>
 #include <stdexcept>
 #include <thread>
@@ -244,6 +246,64 @@ TEST(DdsTransport, SinkThatThrowsLosesNothingAfterIt) {
   DdsTransport reader(endpoint(run, false, false, true));
   ASSERT_TRUE(matched(writer, {Channel::kTelemetry}));
   check_sink_that_throws(writer, reader);
+}
+
+// A writer that outpaces the sink cannot keep take() from returning: one take() hands over at
+// most kMaxTakePerReader and leaves the rest, in order and whole, for the next ones. Before the
+// bound, the coordinator's take() of 128 agents' telemetry never returned under the virtual
+// clock, and its live view went unserved for the whole run.
+TEST(DdsTransport, TakeReturnsWhileAWriterOutpacesTheSink) {
+  const std::string run = unique_run_id("outpaced_sink");
+  DdsTransport writer(endpoint(run, false, true, false));
+  DdsTransport reader(endpoint(run, false, false, true));
+  ASSERT_TRUE(matched(writer, {Channel::kTelemetry}));
+  std::atomic<bool> stop = false, writer_done = false;
+  std::uint32_t published = 0;
+  std::thread writing([&] {
+    // Until told, or 20 s: long enough that a take() which drains a live writer ends after it.
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!stop && std::chrono::steady_clock::now() < give_up) {
+      std::vector<std::uint8_t> counter(4);
+      std::memcpy(counter.data(), &published, 4);
+      if (writer.publish(Channel::kTelemetry, 1, counter)) ++published;
+    }
+    writer.flush();
+    writer_done = true;
+  });
+  // While `slow` and the writer runs, 100 us a message: far slower than the writer.
+  struct Counters final : Sink {
+    explicit Counters(const std::atomic<bool>& writer_done) : writer_done(writer_done) {}
+    const std::atomic<bool>& writer_done;
+    bool slow = false;
+    std::vector<std::uint32_t> got;
+    void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) override {
+      std::uint32_t k;
+      std::memcpy(&k, bytes.data(), 4);
+      got.push_back(k);
+      if (slow && !writer_done) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+  } sink(writer_done);
+  for (int tries = 0; tries < 200 && sink.got.empty(); ++tries) {
+    reader.wait(std::chrono::milliseconds(10));
+    reader.take(Channel::kTelemetry, sink);
+  }
+  ASSERT_FALSE(sink.got.empty());
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the writer gets ahead
+  sink.slow = true;
+  const int one_take = reader.take(Channel::kTelemetry, sink);
+  const bool writer_was_running = !writer_done;
+  sink.slow = false;
+  stop = true;
+  writing.join();
+  EXPECT_TRUE(writer_was_running) << "take() returned only after the writer had stopped";
+  EXPECT_LE(one_take, DdsTransport::kMaxTakePerReader);
+  // Nothing lost: the rest arrives in order in the next takes.
+  for (int tries = 0; tries < 1000 && sink.got.size() < published; ++tries) {
+    reader.wait(std::chrono::milliseconds(10));
+    reader.take(Channel::kTelemetry, sink);
+  }
+  ASSERT_EQ(sink.got.size(), published);
+  for (std::uint32_t k = 0; k < published; ++k) ASSERT_EQ(sink.got[k], k);
 }
 
 // Real-time outputs are stamped by the reader's listener when they arrive, not when taken: taken

@@ -459,7 +459,8 @@ int run_agent(const ProcessOptions& options, int id) {
                           enter_realtime,
                           [&](const char* state) {
                             net.set_user_data(encode_announcement(announcement("agent", id, options.run_id, state)));
-                          }};
+                          },
+                          {}};
   if (scenario.ros2_mirror) {
     hooks.mirror_output = [&net](const OutputSample& o) {
       net.publish_ros2_output(realtime_ns(), o.step, {o.r.data(), static_cast<std::size_t>(o.r.size())},

@@ -481,8 +481,10 @@ int DdsTransport::take(Channel channel, Sink& sink) {
     sink.on_message(message.key, message.bytes, message.taken_ns);
     ++total;
   }
+  static_assert(kMaxTakePerReader % Loan::kBatch == 0);
   for (const dds_entity_t reader : e_->readers[static_cast<int>(channel)]) {
-    for (bool full = true; full;) {
+    bool full = true;
+    for (int batch = 0; full && batch < kMaxTakePerReader / Loan::kBatch; ++batch) {
       Loan loan(reader);
       const std::int64_t taken_ns = realtime_ns();  // what arrived is stamped when taken
       full = loan.size() == Loan::kBatch;

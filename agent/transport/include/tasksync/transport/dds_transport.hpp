@@ -96,6 +96,12 @@ class DdsTransport final : public Transport {
   /// Says on stderr which DDS call failed, if one does: it cannot throw.
   ~DdsTransport() override;
 
+  /// The most one take() hands over from one reader. What arrives beyond it waits for the next
+  /// take(): writers that publish faster than the sink consumes (128 agents' telemetry into the
+  /// coordinator under the virtual clock) would otherwise keep take() from ever returning, and
+  /// with it the caller's loop (the coordinator serves its live view between takes).
+  static constexpr int kMaxTakePerReader = 1024;
+
   bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override;
   void flush() override;
   int take(Channel channel, Sink& sink) override;

@@ -61,9 +61,10 @@ class Transport {
   virtual bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) = 0;
   /// Sends what publish() may have held back (write batching); a no-op when nothing is held.
   virtual void flush() = 0;
-  /// Hands every message received on `channel` since the last call to `sink`, each with its
+  /// Hands the messages received on `channel` since the last call to `sink`, each with its
   /// arrival stamp, in order per sender; returns the count. Never waits for a lock the receiving
-  /// side holds: what arrives while take() runs may be handed over by the next take(). Does not
+  /// side holds: what arrives while take() runs may be handed over by the next take(), and a
+  /// transport may bound what one call hands over (the rest follows in the next calls). Does not
   /// allocate on a real-time output channel once warm. An exception from `sink` passes through:
   /// the message it threw on counts as taken, and the messages after it are handed over by the
   /// next take(), in order.
