@@ -42,6 +42,6 @@ load
 misses "$work/ring16-nopage"
 # Real time at N = 128 is beyond two cores (docs/performance.md); under the virtual clock the
 # coordinator records and sends steps as fast as the agents make them.
-echo "== N = 128, virtual clock, 10 s, page open (measured over 10 s)"
-page fleet128-page virtual 10 10 "$scenarios/fleet-128.yaml" --timeout 900
+echo "== N = 128, virtual clock, 30 s, page open (measured over 10 s)"
+page fleet128-page virtual 30 10 "$scenarios/fleet-128.yaml" --timeout 900
 load
