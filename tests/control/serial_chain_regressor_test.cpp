@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <functional>
+
 #include "eigen_compare.hpp"
 #include "tasksync/control/regressor.hpp"
 #include "tasksync/plant/kdl_reference.hpp"
@@ -120,6 +124,109 @@ TEST(SerialChainRegressor, TableOneEqualsThePlanarRegressorAtEveryScaleOfTheta) 
                                 1e-12 * expected.lpNorm<Eigen::Infinity>()));
     }
   }
+}
+
+/// P of Theta_lumped = P Theta_std, column by column: parameters_from_chain of the chain whose only
+/// inertial parameter is a 1 in that column. Only m, m c_x and I_zz have columns (the others are
+/// zero, or rejected for m c_y).
+Eigen::MatrixXd lumped_map(const SerialChain& chain) {
+  const int n = chain.dof();
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(2 * n + n * (n - 1) / 2, kParametersPerBody * n);
+  for (int body = 0; body < n; ++body) {
+    for (int entry : {0, 1, 9}) {
+      SerialChain unit = chain;
+      for (ChainBody& b : unit.bodies) b.inertia.setZero();
+      unit.bodies[body].inertia[entry] = 1.0;
+      p.col(kParametersPerBody * body + entry) = PlanarArmRegressor::parameters_from_chain(unit);
+    }
+  }
+  return p;
+}
+
+TEST(SerialChainRegressor, TableOneIsThePlanarRegressorThroughTheLumpedMap) {
+  test::RandomStates random(55);
+  const std::vector<std::vector<PlanarLink>> table1 = test::table1_links();
+  for (size_t agent = 0; agent < table1.size(); ++agent) {
+    const PlanarArmModel planar(table1[agent]);
+    const SerialChain chain = test::load_table1(static_cast<int>(agent) + 1).chain;
+    const SerialChainRegressor generic(chain);
+    const PlanarArmRegressor lumped(planar.dof(), planar.gravity());
+    const int n = planar.dof();
+    const Eigen::MatrixXd p = lumped_map(chain);
+    // The URDF's inertials give the planar arm's Theta (Table I's numbers reach both by different routes).
+    const VecP theta = PlanarArmRegressor::true_parameters(planar);
+    EXPECT_TRUE(matrices_near(PlanarArmRegressor::parameters_from_chain(chain), theta, 1e-14 * theta.lpNorm<Eigen::Infinity>()));
+    EXPECT_TRUE(matrices_near(p * chain.parameters(), theta, 1e-14 * theta.lpNorm<Eigen::Infinity>()));
+    for (int k = 0; k < 20; ++k) {
+      const VecQ q = random.vector(n, M_PI), qdot = random.vector(n, 3.0), v = random.vector(n, 3.0),
+                 a = random.vector(n, 10.0);
+      MatQP y_std, y_lumped;
+      generic.compute(q, qdot, v, a, y_std);
+      lumped.compute(q, qdot, v, a, y_lumped);
+      const Eigen::MatrixXd through_p = y_lumped * p;
+      const double scale = y_std.lpNorm<Eigen::Infinity>();
+      for (int col = 0; col < y_std.cols(); ++col) {
+        const int entry = col % kParametersPerBody;
+        if (entry == 2) {
+          // m c_y moves the torque, outside the lumped span: why parameters_from_chain rejects it.
+          EXPECT_GT(y_std.col(col).norm(), 1e-3 * scale) << "agent " << agent + 1 << " column " << col;
+        } else {
+          // m, m c_x, I_zz through P; m c_z and the other moments act on nothing in planar motion.
+          EXPECT_TRUE(matrices_near(y_std.col(col), through_p.col(col), 1e-12 * scale))
+              << "agent " << agent + 1 << " column " << generic.parameter_name(col);
+        }
+      }
+    }
+  }
+}
+
+TEST(SerialChainRegressor, TableOneLumpedParametersExceedTheRigidArmsRank) {
+  // The documented reason the generic run cannot equal paper-sim-delay25 (docs/robots.md): every
+  // one of the p lumped directions acts on the torque (stacked Y_lumped has rank p), but the
+  // standard parameters reach only rank P = 2n of them; a rigid chain keeps D_ab = l_a G_b.
+  test::RandomStates random(56);
+  for (int agent = 1; agent <= 4; ++agent) {
+    const SerialChain chain = test::load_table1(agent).chain;
+    const int n = chain.dof();
+    const PlanarArmRegressor lumped(n, 9.8);
+    const int p = lumped.parameter_count();
+    const Eigen::MatrixXd map = lumped_map(chain);
+    EXPECT_EQ(Eigen::FullPivLU<Eigen::MatrixXd>(map).rank(), 2 * n) << "agent " << agent;
+    EXPECT_LT(2 * n, p);
+    constexpr int kStates = 10;
+    Eigen::MatrixXd stacked(kStates * n, p);
+    for (int k = 0; k < kStates; ++k) {
+      MatQP y;
+      lumped.compute(random.vector(n, M_PI), random.vector(n, 3.0), random.vector(n, 3.0), random.vector(n, 10.0), y);
+      stacked.middleRows(k * n, n) = y;
+    }
+    EXPECT_EQ(Eigen::FullPivLU<Eigen::MatrixXd>(stacked).rank(), p) << "agent " << agent;
+  }
+}
+
+TEST(SerialChainRegressor, LumpedParametersRejectAChainThatIsNoPlanarArm) {
+  const SerialChain table1 = test::load_table1(1).chain;
+  const auto expect_rejected = [&](const std::function<void(SerialChain&)>& change, const std::string& fragment) {
+    SerialChain chain = table1;
+    change(chain);
+    try {
+      PlanarArmRegressor::parameters_from_chain(chain);
+      ADD_FAILURE() << "accepted: " << fragment;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("joint '" + chain.bodies[1].joint_name + "'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  expect_rejected([](SerialChain& c) { c.bodies[1].joint = ChainBody::Joint::kPrismatic; }, "revolute");
+  expect_rejected([](SerialChain& c) { c.bodies[1].axis = Eigen::Vector3d(0, 0, -1); }, "axis +z");
+  expect_rejected([](SerialChain& c) { c.bodies[1].rotation = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix(); },
+                  "rpy");
+  expect_rejected([](SerialChain& c) { c.bodies[1].origin.y() = 0.01; }, "xyz");
+  expect_rejected([](SerialChain& c) { c.bodies[1].inertia[2] = 0.01; }, "m c_y = 0");
+  // Moving the whole arm is fine: joint 1 may sit anywhere.
+  SerialChain moved = table1;
+  moved.bodies[0].origin = Eigen::Vector3d(0.3, -0.2, 0.5);
+  EXPECT_EQ(PlanarArmRegressor::parameters_from_chain(moved), PlanarArmRegressor::parameters_from_chain(table1));
 }
 
 TEST(SerialChainRegressor, ParameterLayout) {

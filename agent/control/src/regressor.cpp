@@ -56,27 +56,69 @@ void PlanarArmRegressor::compute(const VecQ& q, const VecQ& qdot, const VecQ& v,
   for (int i = n - 2; i >= 0; --i) y.row(i) = y.row(i + 1) + y_phi.row(i);
 }
 
-VecP PlanarArmRegressor::true_parameters(const PlanarArmModel& model) {
-  const auto& links = model.links();
-  const int n = model.dof();
-  VecQ g_lumped(n), mass_beyond(n);
-  double beyond = 0.0;
-  for (int i = n - 1; i >= 0; --i) {
-    mass_beyond[i] = beyond;
-    beyond += links[i].mass;
-  }
+namespace {
+
+/// Theta in the class comment's layout from each link's mass, first moment h, inertia J about
+/// its joint and length.
+VecP lumped_parameters(const VecQ& mass, const VecQ& moment, const VecQ& joint_inertia, const VecQ& length) {
+  const int n = static_cast<int>(mass.size());
+  VecQ g_lumped(n);
   VecP theta(n + n * (n - 1) / 2 + n);
-  for (int i = 0; i < n; ++i) {
-    const double l = links[i].length, lc = 0.5 * l;
-    theta[i] = links[i].mass * lc * lc + links[i].inertia + l * l * mass_beyond[i];
-    g_lumped[i] = links[i].mass * lc + l * mass_beyond[i];
+  double beyond = 0.0;  // sum_{k>a} m_k
+  for (int i = n - 1; i >= 0; --i) {
+    theta[i] = joint_inertia[i] + length[i] * length[i] * beyond;
+    g_lumped[i] = moment[i] + length[i] * beyond;
+    beyond += mass[i];
   }
   int k = n;
   for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) theta[k++] = links[i].length * g_lumped[j];
+    for (int j = i + 1; j < n; ++j) theta[k++] = length[i] * g_lumped[j];
   }
   for (int i = 0; i < n; ++i) theta[k + i] = g_lumped[i];
   return theta;
+}
+
+}  // namespace
+
+VecP PlanarArmRegressor::true_parameters(const PlanarArmModel& model) {
+  const auto& links = model.links();
+  const int n = model.dof();
+  VecQ mass(n), moment(n), joint_inertia(n), length(n);
+  for (int i = 0; i < n; ++i) {
+    const double lc = 0.5 * links[i].length;
+    mass[i] = links[i].mass;
+    moment[i] = links[i].mass * lc;
+    joint_inertia[i] = links[i].mass * lc * lc + links[i].inertia;
+    length[i] = links[i].length;
+  }
+  return lumped_parameters(mass, moment, joint_inertia, length);
+}
+
+VecP PlanarArmRegressor::parameters_from_chain(const SerialChain& chain) {
+  // Rounding of the URDF's own numbers (rpy 0, axes normalized) stays far below this.
+  constexpr double kTolerance = 1e-12;
+  const int n = chain.dof();
+  VecQ mass(n), moment(n), joint_inertia(n), length(n);
+  for (int i = 0; i < n; ++i) {
+    const ChainBody& body = chain.bodies[i];
+    const auto fail = [&](const std::string& what) {
+      throw std::invalid_argument("joint '" + body.joint_name + "': " + what + " for the planar lumped form");
+    };
+    if (body.joint != ChainBody::Joint::kRevolute) fail("expected a revolute joint");
+    if (!body.axis.isApprox(Eigen::Vector3d::UnitZ(), kTolerance)) fail("expected the axis +z (0 0 1)");
+    if (!body.rotation.isApprox(Eigen::Matrix3d::Identity(), kTolerance)) fail("expected <origin rpy=\"0 0 0\">");
+    // Joint 1 may sit anywhere: moving the whole arm changes neither M(q) nor g(q).
+    if (i > 0 && (std::abs(body.origin.y()) > kTolerance || std::abs(body.origin.z()) > kTolerance)) {
+      fail("expected <origin xyz=\"l 0 0\"> (the joint on its parent link's x axis)");
+    }
+    const InertialParameters& pi = body.inertia;  // (m, mcx, mcy, mcz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz)
+    if (std::abs(pi[2]) > kTolerance) fail("expected the centre of mass on the link's x axis (m c_y = 0)");
+    mass[i] = pi[0];
+    moment[i] = pi[1];
+    joint_inertia[i] = pi[9];
+    length[i] = i + 1 < n ? chain.bodies[i + 1].origin.x() : 0.0;
+  }
+  return lumped_parameters(mass, moment, joint_inertia, length);
 }
 
 }  // namespace tasksync

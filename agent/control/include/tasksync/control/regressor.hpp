@@ -30,8 +30,10 @@ class Regressor {
 };
 
 /// Planar n-link arm in lumped parameters over absolute angles phi = T q (T lower-triangular
-/// ones), lc = l/2:
-///   D_aa = m_a lc_a^2 + I_a + l_a^2 sum_{k>a} m_k,  G_a = m_a lc_a + l_a sum_{k>a} m_k,
+/// ones). With link a's mass m_a, first moment h_a = m_a c_a (c_a its centre of mass along the
+/// link from joint a) and inertia J_a about joint a (for a PlanarArmModel c = l/2 and
+/// J = m lc^2 + I):
+///   D_aa = J_a + l_a^2 sum_{k>a} m_k,  G_a = h_a + l_a sum_{k>a} m_k,
 ///   D_ab = l_a G_b (a < b),
 ///   M = T^T [D_ab cos(phi_a - phi_b)] T,  C = T^T [D_ab sin(phi_a - phi_b) phi'_b] T,
 ///   g = T^T [g G_a cos phi_a].
@@ -50,6 +52,15 @@ class PlanarArmRegressor final : public Regressor {
 
   /// The true Theta of a physical arm (for Theta_hat(0) and for tests).
   static VecP true_parameters(const PlanarArmModel& model);
+  /// Theta of a serial chain that is a planar arm in this form: Theta = P Theta_std, linear in the
+  /// chain's standard parameters (SerialChain::parameters()) through m, m c_x and I_zz only, with
+  /// l_a the x offset of joint a+1 (the last length never enters the dynamics). rank P = 2n < p:
+  /// a rigid chain keeps D_ab = l_a G_b, which this form leaves free (docs/robots.md).
+  /// @throws std::invalid_argument naming the joint where the chain is not such an arm: every
+  /// joint revolute about +z with no rotation, joints 2..n at (l, 0, 0) in their parent's frame,
+  /// and m c_y = 0 on every body (those columns of the dynamics lie outside this form's span).
+  /// Gravity is the constructor's: the chain's must be (0, -g, 0).
+  static VecP parameters_from_chain(const SerialChain& chain);
 
  private:
   int n_;
