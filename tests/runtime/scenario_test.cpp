@@ -195,6 +195,33 @@ TEST(Scenario, RejectsOmniStatesAndPathsOutsideTheWorkspace) {
 }
 
 
+TEST(Scenario, UrdfPlanarLumpedStartsFromThePaperTheta) {
+  // Theta_hat(0) = 0.8 P Theta_std from the URDFs equals paper-sim's 0.8 Theta_lumped from Table I.
+  const Scenario urdf = load_scenario(scenario_path("urdf-table1-lumped-delay25.yaml"));
+  const Scenario planar = load_scenario(scenario_path("paper-sim-delay25.yaml"));
+  ASSERT_EQ(urdf.agents.size(), planar.agents.size());
+  for (size_t i = 0; i < urdf.agents.size(); ++i) {
+    const VecP& expected = planar.agents[i].theta_hat0;
+    ASSERT_EQ(urdf.agents[i].theta_hat0.size(), expected.size());
+    EXPECT_LE((urdf.agents[i].theta_hat0 - expected).lpNorm<Eigen::Infinity>(), 1e-14 * expected.lpNorm<Eigen::Infinity>());
+    EXPECT_EQ(urdf.agents[i].gains.gamma_inv, planar.agents[i].gains.gamma_inv);
+  }
+}
+
+TEST(Scenario, RejectsPlanarLumpedOnAnArmThatIsNotPlanar) {
+  const std::string file = scenario_path("urdf-table1-lumped-delay25.yaml");
+  // The Panda's first body has its centre of mass off the link's x axis: named with the URDF and the joint.
+  expect_config_error(file, {"agents.0.plant.file=../robots/panda.urdf"},
+                      {file, "agents[0].plant.regressor", "panda.urdf", "joint 'joint1'", "m c_y = 0"});
+  expect_config_error(file, {"agents.1.plant.task=position"}, {file, "agents[1].plant.regressor", "task: planar"});
+  expect_config_error(file, {"agents.1.plant.gravity=[0, 0, -9.81]"}, {file, "agents[1].plant.gravity", "[0, -g, 0]"});
+  expect_config_error(file, {"agents.1.plant.regressor=lumped"},
+                      {"agents[1].plant.regressor", "expected serial_chain or planar_lumped, got 'lumped'"});
+  expect_config_error(scenario_path("paper-sim-delay25.yaml"), {"agents.0.plant.regressor=planar_lumped"},
+                      {"agents[0].plant.regressor", "only for a urdf plant"});
+}
+
+
 // ---- fleets and topologies (docs/scenarios.md, "Fleets and topologies") ----
 
 /// The scenario's links as (from id, to id), in order.

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "run_helpers.hpp"
 #include "tasksync/runtime/reject_counts.hpp"
@@ -127,6 +129,57 @@ TEST(Simulator, IsDeterministic) {
   first.erase("wall_seconds");
   second.erase("wall_seconds");
   EXPECT_EQ(first, second);
+}
+
+/// Walks `a` and `b` together: the same keys and sizes, numbers within
+/// |a - b| <= 1e-6 max(|a|, |b|) + 1e-12, anything else equal. Returns the largest relative
+/// difference of the numbers.
+double expect_summaries_agree(const nlohmann::json& a, const nlohmann::json& b, const std::string& where) {
+  double largest = 0.0;
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>(), scale = std::max(std::abs(x), std::abs(y));
+    EXPECT_LE(std::abs(x - y), 1e-6 * scale + 1e-12) << where << ": " << x << " vs " << y;
+    return scale > 0.0 ? std::abs(x - y) / scale : 0.0;
+  }
+  if (a.is_object() && b.is_object()) {
+    EXPECT_EQ(a.size(), b.size()) << where;
+    for (const auto& [key, value] : a.items()) {
+      if (!b.contains(key)) {
+        ADD_FAILURE() << where << "." << key << " missing";
+        continue;
+      }
+      largest = std::max(largest, expect_summaries_agree(value, b[key], where + "." + key));
+    }
+    return largest;
+  }
+  if (a.is_array() && b.is_array() && a.size() == b.size()) {
+    for (size_t k = 0; k < a.size(); ++k) {
+      largest = std::max(largest, expect_summaries_agree(a[k], b[k], where + "[" + std::to_string(k) + "]"));
+    }
+    return largest;
+  }
+  EXPECT_EQ(a, b) << where;
+  return largest;
+}
+
+// The URDF plant (articulated-body dynamics, chain kinematics) under the paper's lumped law is
+// paper-sim-delay25 to rounding: the full 20 s, every metric (docs/robots.md, "Cross-check
+// against Table I").
+TEST(UrdfTableOne, LumpedRegressorMatchesPaperSimDelay25) {
+  const test::TempDir planar_dir, urdf_dir;
+  const SimulationResult planar = run_simulation(load_scenario(scenario_path("paper-sim-delay25.yaml")), planar_dir.path());
+  const SimulationResult urdf =
+      run_simulation(load_scenario(scenario_path("urdf-table1-lumped-delay25.yaml")), urdf_dir.path());
+  ASSERT_TRUE(planar.ok) << planar.error;
+  ASSERT_TRUE(urdf.ok) << urdf.error;
+  nlohmann::json a = planar.summary, b = urdf.summary;
+  // Which scenario, code and run made the output: not results.
+  for (const char* key : {"scenario", "scenario_file", "scenario_sha256", "git_revision", "run_id", "wall_seconds"}) {
+    a.erase(key);
+    b.erase(key);
+  }
+  const double largest = expect_summaries_agree(a, b, "summary");
+  std::printf("largest relative difference: %.3g\n", largest);
 }
 
 TEST(Simulator, ReportsAFailedRunAndKeepsItsOutputs) {

@@ -34,7 +34,11 @@ std::unique_ptr<ArmModel> make_model(const PlantSpec& spec) {
 std::unique_ptr<Regressor> make_regressor(const PlantSpec& spec) {
   switch (spec.type) {
     case PlantSpec::Type::kPhantomOmni: return std::make_unique<PhantomOmniRegressor>();
-    case PlantSpec::Type::kUrdf: return std::make_unique<SerialChainRegressor>(spec.urdf.chain);
+    case PlantSpec::Type::kUrdf:
+      if (spec.urdf_regressor == PlantSpec::UrdfRegressor::kPlanarLumped) {
+        return std::make_unique<PlanarArmRegressor>(spec.dof(), -spec.urdf.chain.gravity.y());
+      }
+      return std::make_unique<SerialChainRegressor>(spec.urdf.chain);
     case PlantSpec::Type::kPlanarArm: break;
   }
   return std::make_unique<PlanarArmRegressor>(spec.dof(), spec.gravity);
@@ -43,7 +47,11 @@ std::unique_ptr<Regressor> make_regressor(const PlantSpec& spec) {
 VecP true_parameters(const PlantSpec& spec) {
   switch (spec.type) {
     case PlantSpec::Type::kPhantomOmni: return PhantomOmniRegressor::true_parameters(spec.omni);
-    case PlantSpec::Type::kUrdf: return spec.urdf.chain.parameters();
+    case PlantSpec::Type::kUrdf:
+      if (spec.urdf_regressor == PlantSpec::UrdfRegressor::kPlanarLumped) {
+        return PlanarArmRegressor::parameters_from_chain(spec.urdf.chain);
+      }
+      return spec.urdf.chain.parameters();
     case PlantSpec::Type::kPlanarArm: break;
   }
   return PlanarArmRegressor::true_parameters(PlanarArmModel(spec.links, spec.gravity));

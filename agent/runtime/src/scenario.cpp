@@ -120,8 +120,24 @@ DeviceEffects parse_device(const ConfigNode& node, int n) {
   return device;
 }
 
-/// A URDF arm: the file (relative to the scenario), the chain's root and tip links, the task and
-/// gravity in the root frame. The URDF's own errors name the file and the element.
+/// `regressor: planar_lumped` needs a chain that is a planar arm in the root x-y plane, with the
+/// planar task and gravity along -y (PlanarArmRegressor::parameters_from_chain).
+void check_planar_lumped(const ConfigNode& plant, const ConfigNode& regressor, const std::string& urdf_path,
+                         const PlantSpec& spec) {
+  if (spec.task != UrdfTask::kPlanar) regressor.fail("planar_lumped needs task: planar");
+  const Eigen::Vector3d& g = spec.urdf.chain.gravity;
+  if (g.x() != 0.0 || g.z() != 0.0) {
+    plant.find("gravity").value_or(regressor).fail("planar_lumped needs gravity [0, -g, 0] (in the arm's plane, along y)");
+  }
+  try {
+    PlanarArmRegressor::parameters_from_chain(spec.urdf.chain);
+  } catch (const std::invalid_argument& e) {
+    regressor.fail("planar_lumped needs a planar arm; " + urdf_path + ": " + e.what());
+  }
+}
+
+/// A URDF arm: the file (relative to the scenario), the chain's root and tip links, the task,
+/// gravity in the root frame and the regressor. The URDF's own errors name the file and the element.
 void parse_urdf_plant(const ConfigNode& plant, PlantSpec& spec) {
   spec.type = PlantSpec::Type::kUrdf;
   if (plant.has("links")) plant["links"].fail("no links for a urdf plant: they come from its file");
@@ -143,12 +159,21 @@ void parse_urdf_plant(const ConfigNode& plant, PlantSpec& spec) {
   } catch (const std::invalid_argument& e) {
     file.fail(std::string("a URDF serial chain; ") + e.what());
   }
+  if (auto regressor = plant.find("regressor")) {
+    const std::string name = regressor->text();
+    if (name == "planar_lumped") {
+      spec.urdf_regressor = PlantSpec::UrdfRegressor::kPlanarLumped;
+      check_planar_lumped(plant, *regressor, path, spec);
+    } else if (name != "serial_chain") {
+      regressor->fail("expected serial_chain or planar_lumped, got '" + name + "'");
+    }
+  }
 }
 
 PlantSpec parse_plant(const ConfigNode& plant) {
-  plant.expect_keys({"type", "gravity", "links", "device", "file", "root", "tip", "task"});
+  plant.expect_keys({"type", "gravity", "links", "device", "file", "root", "tip", "task", "regressor"});
   if (plant["type"].text() != "urdf") {
-    for (const char* key : {"file", "root", "tip", "task"}) {
+    for (const char* key : {"file", "root", "tip", "task", "regressor"}) {
       if (plant.has(key)) plant[key].fail("only for a urdf plant");
     }
   }

@@ -23,6 +23,10 @@ struct PlantSpec {
   OmniParameters omni;            ///< phantom_omni: the device's physical description
   UrdfChain urdf;                 ///< urdf: the chain from `root` to `tip`, gravity in its root frame
   UrdfTask task = UrdfTask::kPosition;  ///< urdf: which tip coordinates make X
+  /// urdf: the generic SerialChainRegressor, or the PlanarArmRegressor of a chain that is a planar
+  /// arm (Theta = P Theta_std; the cross-check of docs/robots.md, "Cross-check against Table I").
+  enum class UrdfRegressor { kSerialChain, kPlanarLumped };
+  UrdfRegressor urdf_regressor = UrdfRegressor::kSerialChain;
   DeviceEffects device;           ///< any simulated plant: saturation, friction, sensors
 
   /// The scenario's name of the type: "planar_arm", "phantom_omni" or "urdf".
