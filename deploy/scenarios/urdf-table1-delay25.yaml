@@ -1,9 +1,11 @@
-# paper-sim-delay25 with Table I's arms loaded from URDF (deploy/robots/table1-agent{1..4}.urdf):
-# the same physics through the generic serial-chain regressor, Theta = 10 standard inertial
-# parameters per link instead of the planar lumped D, G. Theta_hat(0) = 0.8 Theta keeps its
-# physical meaning (both parametrizations are linear in the masses, moments and inertias), so the
-# first torque is the same; the adaptation then differs (Y^T s projects differently), see
-# docs/robots.md, "Cross-check against Table I".
+# paper-sim-delay25 with Table I's arms loaded from URDF (deploy/robots/table1-agent{1..4}.urdf)
+# and the generic serial-chain regressor, Theta = 10 standard inertial parameters per link instead
+# of the planar lumped D, G. Theta_hat(0) = 0.8 Theta keeps its physical meaning, so the first
+# torque is the same; after that the run differs from paper-sim-delay25 by construction: the
+# lumped law's D_ab and G_b adapt independently, while standard parameters keep D_ab = l_a G_b
+# (rank P = 2n), so no Gamma^-1 here can reproduce it (docs/robots.md, "Cross-check against
+# Table I"). urdf-table1-lumped-delay25 is the same plant with the lumped regressor: that one
+# agrees with paper-sim-delay25 to rounding.
 extends: paper-sim-delay25.yaml
 name: urdf-table1-delay25
 description: paper-sim-delay25 with the Table I arms as URDF and the generic regressor.
