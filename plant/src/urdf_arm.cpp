@@ -169,7 +169,7 @@ VecQ UrdfArmModel::forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ&
     velocity = x[i].motion(velocity) + s[i] * qdot[i];
     bias_acceleration[i] = spatial::cross_motion(velocity, s[i] * qdot[i]);
     articulated[i] = spatial::inertia_matrix(body.inertia);
-    bias_force[i] = spatial::cross_force_matrix(velocity) * (articulated[i] * velocity);
+    bias_force[i] = spatial::cross_force(velocity, articulated[i] * velocity);
   }
   // Inward: articulated inertias and bias forces, each passed to the parent.
   for (int i = n - 1; i >= 0; --i) {
@@ -179,8 +179,7 @@ VecQ UrdfArmModel::forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ&
     if (i == 0) break;
     const Mat6 ia = articulated[i] - ia_s[i] * ia_s[i].transpose() / d[i];
     const Vec6 pa = bias_force[i] + ia * bias_acceleration[i] + ia_s[i] * (u_joint[i] / d[i]);
-    const Mat6 xm = x[i].motion_matrix();
-    articulated[i - 1] += xm.transpose() * ia * xm;
+    articulated[i - 1] += x[i].inertia_to_parent(ia);
     bias_force[i - 1] += x[i].force_to_parent(pa);
   }
   // Outward: accelerations, the base accelerating by -g to carry gravity.

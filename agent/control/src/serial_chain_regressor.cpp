@@ -6,6 +6,35 @@
 #include "tasksync/plant/spatial.hpp"
 
 namespace tasksync {
+namespace {
+
+using spatial::Vec6, spatial::skew;
+
+/// Body i's force as a map of its pi: K(A^r) + 1/2 [V x* K(V^r) + V^r x* K(V)], in closed form
+/// instead of the dense 6 x 6 by 6 x 10 products. From I m = (I_o w + h x v, m v + w x h) and
+/// a x (b x c) = (b a^T - a.b 1) c, with V = (w; v), V^r = (w_r; v_r), A^r = (alpha; a) and
+/// a_0 = a + 1/2 (w x v_r + w_r x v):
+///   m:   (0; a_0)
+///   h:   (-a_0 x; alpha x + 1/2 (w_r w^T + w w_r^T) - (w.w_r) 1)
+///   I_o: (L(alpha) + 1/2 (w x L(w_r) + w_r x L(w)); 0).
+/// At V = V^r this is the body regressor of Atkeson, An & Hollerbach (1986).
+spatial::InertiaMap body_regressor(const Vec6& velocity, const Vec6& velocity_ref, const Vec6& acceleration_ref) {
+  const Eigen::Vector3d w = velocity.head<3>(), v = velocity.tail<3>();
+  const Eigen::Vector3d w_r = velocity_ref.head<3>(), v_r = velocity_ref.tail<3>();
+  const Eigen::Vector3d alpha = acceleration_ref.head<3>();
+  const Eigen::Vector3d a_0 = acceleration_ref.tail<3>() + 0.5 * (w.cross(v_r) + w_r.cross(v));
+  spatial::InertiaMap k;
+  k.col(0) << Eigen::Vector3d::Zero(), a_0;
+  k.block<3, 3>(0, 1) = -skew(a_0);
+  k.block<3, 3>(3, 1) = skew(alpha) + 0.5 * (w_r * w.transpose() + w * w_r.transpose()) -
+                        w.dot(w_r) * Eigen::Matrix3d::Identity();
+  k.block<3, 6>(0, 4) = spatial::rotational_inertia_map(alpha) +
+                        0.5 * (skew(w) * spatial::rotational_inertia_map(w_r) + skew(w_r) * spatial::rotational_inertia_map(w));
+  k.block<3, 6>(3, 4).setZero();
+  return k;
+}
+
+}  // namespace
 
 SerialChainRegressor::SerialChainRegressor(SerialChain chain) : chain_(std::move(chain)) {
   if (chain_.dof() < 1 || chain_.dof() > kMaxDof) {
@@ -29,7 +58,6 @@ void SerialChainRegressor::compute(const VecQ& q, const VecQ& qdot, const VecQ& 
   y.setZero(n, parameter_count());
   // Forward pass in body coordinates. The base frame is at rest; accelerating it by -g puts
   // gravity into every body's A^r (the usual Newton-Euler device).
-  using spatial::Vec6;
   Vec6 velocity = Vec6::Zero(), velocity_ref = Vec6::Zero(), acceleration_ref = Vec6::Zero();
   acceleration_ref.tail<3>() = -chain_.gravity;
   // columns[j]: joint j's motion subspace S_j expressed in the current body's frame (j <= i).
@@ -48,10 +76,7 @@ void SerialChainRegressor::compute(const VecQ& q, const VecQ& qdot, const VecQ& 
     for (int j = 0; j < i; ++j) columns[j] = x.motion(columns[j]);
     columns[i] = s;
 
-    const spatial::InertiaMap body_y =
-        spatial::inertia_map(acceleration_ref) +
-        0.5 * (spatial::cross_force_matrix(velocity) * spatial::inertia_map(velocity_ref) +
-               spatial::cross_force_matrix(velocity_ref) * spatial::inertia_map(velocity));
+    const spatial::InertiaMap body_y = body_regressor(velocity, velocity_ref, acceleration_ref);
     // tau_j = sum over bodies i >= j of S_j^T (force of body i, carried back to joint j).
     for (int j = 0; j <= i; ++j) {
       y.block<1, kParametersPerBody>(j, kParametersPerBody * i) = columns[j].transpose() * body_y;

@@ -13,7 +13,7 @@ namespace tasksync::spatial {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
-/// K(m), the 6 x 10 map with I m = K(m) pi for the InertialParameters pi.
+/// A 6 x 10 map from the InertialParameters pi to a spatial force, such as K(m) with I m = K(m) pi.
 using InertiaMap = Eigen::Matrix<double, 6, kParametersPerBody>;
 
 inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
@@ -39,13 +39,22 @@ struct Transform {
     out.head<3>() = e.transpose() * f.head<3>() + r.cross(out.tail<3>());
     return out;
   }
-  /// The 6 x 6 motion transform, for congruences X^T I X.
-  Mat6 motion_matrix() const {
-    Mat6 x = Mat6::Zero();
-    x.topLeftCorner<3, 3>() = e;
-    x.bottomRightCorner<3, 3>() = e;
-    x.bottomLeftCorner<3, 3>() = -e * skew(r);
-    return x;
+  /// X^T I X: a spatial inertia I = [A B; B^T C] of the child frame in the parent frame. With
+  /// X = diag(E, E) [1 0; -r x 1], in 3 x 3 blocks (Featherstone 2008, sec. 2.16): rotate,
+  /// A' = E^T A E etc., then shift the origin by r:
+  /// [A' + r x B'^T - B' r x - r x C' r x, B' + r x C'; (B' + r x C')^T, C'].
+  Mat6 inertia_to_parent(const Mat6& inertia) const {
+    const Eigen::Matrix3d et = e.transpose(), r_cross = skew(r);
+    const Eigen::Matrix3d a = et * inertia.topLeftCorner<3, 3>() * e;
+    const Eigen::Matrix3d b = et * inertia.topRightCorner<3, 3>() * e;
+    const Eigen::Matrix3d c = et * inertia.bottomRightCorner<3, 3>() * e;
+    const Eigen::Matrix3d r_c = r_cross * c, r_bt = r_cross * b.transpose();
+    Mat6 out;
+    out.topLeftCorner<3, 3>() = a + r_bt + r_bt.transpose() - r_c * r_cross;
+    out.topRightCorner<3, 3>() = b + r_c;
+    out.bottomLeftCorner<3, 3>() = out.topRightCorner<3, 3>().transpose();
+    out.bottomRightCorner<3, 3>() = c;
+    return out;
   }
 };
 
@@ -73,28 +82,22 @@ inline Vec6 cross_motion(const Vec6& m1, const Vec6& m2) {
   return out;
 }
 
-/// The matrix of f -> m x* f.
-inline Mat6 cross_force_matrix(const Vec6& m) {
-  Mat6 out = Mat6::Zero();
-  const Eigen::Matrix3d w = skew(m.head<3>());
-  out.topLeftCorner<3, 3>() = w;
-  out.topRightCorner<3, 3>() = skew(m.tail<3>());
-  out.bottomRightCorner<3, 3>() = w;
+/// m x* f = (w x n + v x f_lin, w x f_lin) for m = (w; v), f = (n; f_lin).
+inline Vec6 cross_force(const Vec6& m, const Vec6& f) {
+  Vec6 out;
+  out.head<3>() = m.head<3>().cross(f.head<3>()) + m.tail<3>().cross(f.tail<3>());
+  out.tail<3>() = m.head<3>().cross(f.tail<3>());
   return out;
 }
 
-/// K(m): I m = (I_o w + h x v, m v + w x h) for pi = (m, h, I_o).
-inline InertiaMap inertia_map(const Vec6& m) {
-  const Eigen::Vector3d w = m.head<3>(), v = m.tail<3>();
-  InertiaMap k = InertiaMap::Zero();
-  k.block<3, 1>(3, 0) = v;
-  k.block<3, 3>(0, 1) = -skew(v);
-  k.block<3, 3>(3, 1) = skew(w);
-  // I_o w with I_o = [xx xy xz; xy yy yz; xz yz zz] and pi's order (xx, xy, xz, yy, yz, zz).
-  k.block<3, 6>(0, 4) << w.x(), w.y(), w.z(), 0, 0, 0,  //
-      0, w.x(), 0, w.y(), w.z(), 0,                     //
+/// L(w), the 3 x 6 map with I_o w = L(w) (I_xx, I_xy, I_xz, I_yy, I_yz, I_zz) for
+/// I_o = [xx xy xz; xy yy yz; xz yz zz] (pi's last six entries, in pi's order).
+inline Eigen::Matrix<double, 3, 6> rotational_inertia_map(const Eigen::Vector3d& w) {
+  Eigen::Matrix<double, 3, 6> l;
+  l << w.x(), w.y(), w.z(), 0, 0, 0,  //
+      0, w.x(), 0, w.y(), w.z(), 0,   //
       0, 0, w.x(), 0, w.y(), w.z();
-  return k;
+  return l;
 }
 
 /// The 6 x 6 spatial inertia [I_o, h x; (h x)^T, m 1] of pi.
