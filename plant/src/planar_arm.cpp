@@ -1,5 +1,6 @@
 #include "tasksync/plant/planar_arm.hpp"
 
+#include <Eigen/LU>  // the fixed-size inverses of invert_task_matrix
 #include <array>
 #include <cassert>
 #include <cmath>
@@ -97,6 +98,32 @@ VecQ ArmModel::forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) 
   VecQ acceleration = u - bias_torque(q, qdot);
   cholesky_solve_in_place(m, acceleration);
   return acceleration;
+}
+
+void ArmModel::task_kinematics(const VecQ& q, const VecQ& qdot, VecX& x, MatXQ& j, MatXQ& j_dot) const {
+  x = forward_kinematics(q);
+  j = jacobian(q);
+  j_dot = jacobian_derivative(q, qdot);
+}
+
+double invert_task_matrix(const MatXX& a, MatXX& inverse) {
+  assert(a.rows() == a.cols() && a.rows() >= 1 && a.rows() <= kMaxTaskDim);
+  inverse.resize(a.rows(), a.cols());
+  switch (a.rows()) {
+    case 1:
+      inverse(0, 0) = 1.0 / a(0, 0);
+      return a(0, 0);
+    case 2: {
+      const Eigen::Matrix2d fixed = a;
+      inverse = fixed.inverse();
+      return fixed.determinant();
+    }
+    default: {
+      const Eigen::Matrix3d fixed = a;
+      inverse = fixed.inverse();
+      return fixed.determinant();
+    }
+  }
 }
 
 JointLimits ArmModel::joint_limits() const {

@@ -52,6 +52,16 @@ void axis_kinematics(const SerialChain& chain, const VecQ& q, const VecQ* qdot, 
   }
 }
 
+/// The task's rows of the tip Jacobian and of its rate, m x n each.
+void task_jacobians(const AxisKinematics& k, int n, int m, MatXQ& j, MatXQ& j_dot) {
+  j.resize(m, n);
+  j_dot.resize(m, n);
+  for (int i = 0; i < n; ++i) {
+    j.col(i) = k.column[i].head(m);
+    j_dot.col(i) = k.column_rate[i].head(m);
+  }
+}
+
 }  // namespace
 
 UrdfArmModel::UrdfArmModel(UrdfChain chain, UrdfTask task) : chain_(std::move(chain)), task_(task) {
@@ -98,43 +108,61 @@ MatXQ UrdfArmModel::jacobian_derivative(const VecQ& q, const VecQ& qdot) const {
   return j_dot;
 }
 
+void UrdfArmModel::task_kinematics(const VecQ& q, const VecQ& qdot, VecX& x, MatXQ& j, MatXQ& j_dot) const {
+  assert(q.size() == dof() && qdot.size() == dof());
+  AxisKinematics k;
+  axis_kinematics(chain(), q, &qdot, k);
+  x = k.tip.head(task_dim());
+  task_jacobians(k, dof(), task_dim(), j, j_dot);
+}
+
 double UrdfArmModel::manipulability(const VecQ& q, const VecQ& qdot, VecQ& gradient,
                                     VecQ& gradient_rate) const {
   assert(q.size() == dof() && qdot.size() == dof());
   const int n = dof(), m = task_dim();
   AxisKinematics k;
   axis_kinematics(chain(), q, &qdot, k);
-  MatXQ j(m, n), j_dot(m, n);
-  for (int i = 0; i < n; ++i) {
-    j.col(i) = k.column[i].head(m);
-    j_dot.col(i) = k.column_rate[i].head(m);
-  }
+  MatXQ j, j_dot;
+  task_jacobians(k, n, m, j, j_dot);
   const MatXX a = j * j.transpose();
-  const MatXX a_inv = a.inverse();
-  const double w = a.determinant();
-  const MatXQ b = a_inv * j;  // dw/dq_k = 2 w <B, dJ/dq_k>
+  MatXX a_inv;
+  const double w = invert_task_matrix(a, a_inv);
+  const MatXQ b = a_inv * j;  // dw/dq_c = 2 w <B, dJ/dq_c>
   const MatXX a_dot = j_dot * j.transpose() + j * j_dot.transpose();
   const MatXQ b_dot = a_inv * (j_dot - a_dot * b);
-  // dJ/dq_k, column i: z_k x J_i for a revolute k before i; z_i x J_k for a revolute i at or
-  // before k; zero otherwise. Its rate follows from d/dt (z x J) = z' x J + z x J'.
-  VecQ inner(n), inner_rate(n);
-  for (int c = 0; c < n; ++c) {
-    double s = 0.0, s_rate_b = 0.0, s_rate_h = 0.0;
-    for (int i = 0; i < n; ++i) {
-      Vector3d h = Vector3d::Zero(), h_rate = Vector3d::Zero();
-      if (c < i && revolute(chain(), c)) {
-        h = k.axis[c].cross(k.column[i]);
-        h_rate = k.axis_rate[c].cross(k.column[i]) + k.axis[c].cross(k.column_rate[i]);
-      } else if (c >= i && revolute(chain(), i)) {
-        h = k.axis[i].cross(k.column[c]);
-        h_rate = k.axis_rate[i].cross(k.column[c]) + k.axis[i].cross(k.column_rate[c]);
-      }
-      s += b.col(i).dot(h.head(m));
-      s_rate_b += b_dot.col(i).dot(h.head(m));
-      s_rate_h += b.col(i).dot(h_rate.head(m));
+  // B's columns b_i and their rates in 3-D, zero below the task's m coordinates.
+  Vec3Array b3, b3_rate;
+  for (int i = 0; i < n; ++i) {
+    b3[i].setZero();
+    b3_rate[i].setZero();
+    b3[i].head(m) = b.col(i);
+    b3_rate[i].head(m) = b_dot.col(i);
+  }
+  // <B, dJ/dq_c> = sum_i b_i . (dJ/dq_c)_i, where column i of dJ/dq_c is z_c x J_i for a
+  // revolute c before i, z_i x J_c for a revolute i at or before c, zero otherwise. As
+  // b . (z_c x J_i) = z_c . (J_i x b) and b . (z_i x J_c) = J_c . (b x z_i), the two parts are a
+  // suffix sum over i > c and a prefix sum over revolute i <= c: O(n), not O(n^2). Their rates
+  // follow from d/dt (z x J) = z' x J + z x J'.
+  VecQ inner = VecQ::Zero(n), inner_rate = VecQ::Zero(n);
+  Vector3d j_b = Vector3d::Zero(), j_b_rate = Vector3d::Zero(), j_rate_b = Vector3d::Zero();
+  for (int c = n - 1; c >= 0; --c) {  // j_b = sum over i > c of J_i x b_i, and its two rates
+    if (revolute(chain(), c)) {
+      inner[c] += k.axis[c].dot(j_b);
+      inner_rate[c] += k.axis_rate[c].dot(j_b) + k.axis[c].dot(j_b_rate + j_rate_b);
     }
-    inner[c] = s;
-    inner_rate[c] = s_rate_b + s_rate_h;
+    j_b += k.column[c].cross(b3[c]);
+    j_b_rate += k.column[c].cross(b3_rate[c]);
+    j_rate_b += k.column_rate[c].cross(b3[c]);
+  }
+  Vector3d b_z = Vector3d::Zero(), b_rate_z = Vector3d::Zero(), b_z_rate = Vector3d::Zero();
+  for (int c = 0; c < n; ++c) {  // b_z = sum over revolute i <= c of b_i x z_i, and its two rates
+    if (revolute(chain(), c)) {
+      b_z += b3[c].cross(k.axis[c]);
+      b_rate_z += b3_rate[c].cross(k.axis[c]);
+      b_z_rate += b3[c].cross(k.axis_rate[c]);
+    }
+    inner[c] += k.column[c].dot(b_z);
+    inner_rate[c] += k.column_rate[c].dot(b_z) + k.column[c].dot(b_rate_z + b_z_rate);
   }
   gradient = 2.0 * w * inner;
   const double w_dot = gradient.dot(qdot);
@@ -177,7 +205,7 @@ VecQ UrdfArmModel::forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ&
     d[i] = s[i].dot(ia_s[i]);
     u_joint[i] = u[i] - s[i].dot(bias_force[i]);
     if (i == 0) break;
-    const Mat6 ia = articulated[i] - ia_s[i] * ia_s[i].transpose() / d[i];
+    const Mat6 ia = articulated[i] - ia_s[i] * (ia_s[i] / d[i]).transpose();
     const Vec6 pa = bias_force[i] + ia * bias_acceleration[i] + ia_s[i] * (u_joint[i] / d[i]);
     articulated[i - 1] += x[i].inertia_to_parent(ia);
     bias_force[i - 1] += x[i].force_to_parent(pa);

@@ -73,6 +73,12 @@ TEST(UrdfArm, JacobianRateAndManipulabilityMatchFiniteDifferences) {
       constexpr double h = 1e-6;
       const MatXQ j_dot_fd = (arm.jacobian(q + h * qdot) - arm.jacobian(q - h * qdot)) / (2 * h);
       EXPECT_TRUE(matrices_near(arm.jacobian_derivative(q, qdot), j_dot_fd, 1e-8));
+      VecX x_once;  // the controller's single pass equals the separate calls
+      MatXQ j_once, j_dot_once;
+      arm.task_kinematics(q, qdot, x_once, j_once, j_dot_once);
+      EXPECT_TRUE(matrices_near(x_once, arm.forward_kinematics(q), 1e-15));
+      EXPECT_TRUE(matrices_near(j_once, arm.jacobian(q), 1e-15));
+      EXPECT_TRUE(matrices_near(j_dot_once, arm.jacobian_derivative(q, qdot), 1e-15));
 
       VecQ gradient, rate, g_plus, g_minus, unused;
       const double w = arm.manipulability(q, qdot, gradient, rate);

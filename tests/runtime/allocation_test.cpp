@@ -139,6 +139,10 @@ TEST(Allocation, OmniStepWithKdlGroundTruthDoesNotAllocate) {
   EXPECT_EQ(allocations_per_500_steps("omni-experiment-delay25.yaml"), 0);
 }
 
+TEST(Allocation, UrdfStepDoesNotAllocate) {  // the generic regressor, manipulability and ABA
+  EXPECT_EQ(allocations_per_500_steps("urdf-fleet-delay25.yaml"), 0);
+}
+
 // An agent process's receive path: encode, decode and validate, file, through jitter buffers.
 TEST(Allocation, ValidatedReceivePathDoesNotAllocate) {
   const Scenario s = load_scenario(test::scenario_path("paper-sim-delay25-jitter.yaml"));

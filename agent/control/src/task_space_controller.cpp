@@ -1,6 +1,5 @@
 #include "tasksync/control/task_space_controller.hpp"
 
-#include <Eigen/LU>
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
@@ -17,29 +16,6 @@ void check_gain(const Vec& gain, int expected, const char* name) {
   }
   if (!((gain.array() > 0.0).all() && gain.allFinite())) {
     throw std::invalid_argument(std::string(name) + ": every entry must be positive and finite");
-  }
-}
-
-/// Inverse and determinant of the m x m matrix J J^T by Eigen's closed forms for fixed sizes
-/// (m <= 3), instead of the general LU that the dynamic type would take.
-void invert_small(const MatXX& a, MatXX& inverse, double& determinant) {
-  switch (a.rows()) {
-    case 1:
-      determinant = a(0, 0);
-      inverse(0, 0) = 1.0 / a(0, 0);
-      return;
-    case 2: {
-      const Eigen::Matrix2d fixed = a;
-      determinant = fixed.determinant();
-      inverse = fixed.inverse();
-      return;
-    }
-    default: {
-      const Eigen::Matrix3d fixed = a;
-      determinant = fixed.determinant();
-      inverse = fixed.inverse();
-      return;
-    }
   }
 }
 
@@ -79,10 +55,9 @@ StepStatus TaskSpaceController::compute_output(const ArmState& arm, const Trajec
   const VecQ& q = arm.q;
   const VecQ& qdot = arm.qdot;
 
-  state.x = model_.forward_kinematics(q);
-  state.j = model_.jacobian(q);
+  MatXQ j_dot;
+  model_.task_kinematics(q, qdot, state.x, state.j, j_dot);
   const MatXQ& j = state.j;
-  const MatXQ j_dot = model_.jacobian_derivative(q, qdot);
   const VecX x_dot = j * qdot;
   state.x_tilde = state.x - desired.x;
   state.x_tilde_dot = x_dot - desired.xdot;
@@ -93,25 +68,27 @@ StepStatus TaskSpaceController::compute_output(const ArmState& arm, const Trajec
 
   // eq. (20): J+ = J^T (J J^T)^-1; for n = m this is J^-1 and the projector vanishes (eq. 6).
   const MatXX jjt = j * j.transpose();
-  MatXX jjt_inv(jjt.rows(), jjt.cols());
-  invert_small(jjt, jjt_inv, state.det_jjt);
+  MatXX jjt_inv;
+  state.det_jjt = invert_task_matrix(jjt, jjt_inv);
   if (!(state.det_jjt > kMinDetJJt)) return std::isfinite(state.det_jjt) ? StepStatus::kSingular : StepStatus::kNonFinite;
   const MatQX j_pinv = j.transpose() * jjt_inv;
   // d/dt J+ = J'^T (JJ^T)^-1 - J^T (JJ^T)^-1 (J' J^T + J J'^T) (JJ^T)^-1
   const MatXX jjt_dot = j_dot * j.transpose() + j * j_dot.transpose();
   const MatQX j_pinv_dot = j_dot.transpose() * jjt_inv - j_pinv * jjt_dot * jjt_inv;
-  const MatQQ projector = MatQQ::Identity(n, n) - j_pinv * j;
-  const MatQQ projector_dot = -(j_pinv_dot * j + j_pinv * j_dot);
+  // The null-space projector N = 1 - J+ J and its rate N' = -(J+' J + J+ J'), applied to
+  // vectors through the m-dimensional task space instead of formed as n x n matrices.
+  const auto project = [&](const VecQ& z) -> VecQ { return z - j_pinv * (j * z); };
 
   VecQ psi_dot(n);
   evaluate_subtask(gains_.subtask, model_, q, qdot, state.psi, psi_dot);
 
   // eq. (20): v, a = dv/dt exactly, s = qdot - v.
-  state.v = j_pinv * e + projector * state.psi;
-  state.a = j_pinv * e_dot + j_pinv_dot * e + projector_dot * state.psi + projector * psi_dot;
+  state.v = j_pinv * e + project(state.psi);
+  state.a = j_pinv * e_dot + j_pinv_dot * e - (j_pinv_dot * (j * state.psi) + j_pinv * (j_dot * state.psi)) +
+            project(psi_dot);
   state.s = qdot - state.v;
-  state.r = j * state.s;                                     // eq. (7): r = X~' + Lambda X~
-  state.subtask_error = projector * (qdot - state.psi);      // eq. (21): e_N
+  state.r = j * state.s;                                   // eq. (7): r = X~' + Lambda X~
+  state.subtask_error = project(qdot - state.psi);         // eq. (21): e_N
   regressor_.compute(q, qdot, state.v, state.a, state.y);
   return state.r.allFinite() && state.y.allFinite() ? StepStatus::kOk : StepStatus::kNonFinite;
 }

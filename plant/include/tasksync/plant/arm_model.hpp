@@ -38,6 +38,9 @@ class ArmModel {
   virtual MatXQ jacobian(const VecQ& q) const = 0;
   /// dJ/dt along the joint rates qdot [rad/s], m x n.
   virtual MatXQ jacobian_derivative(const VecQ& q, const VecQ& qdot) const = 0;
+  /// X, J and dJ/dt at once, as the controller needs them every step. The default calls the
+  /// three above; models override it to share one kinematics pass.
+  virtual void task_kinematics(const VecQ& q, const VecQ& qdot, VecX& x, MatXQ& j, MatXQ& j_dot) const;
 
   /// Manipulability w(q) = det(J J^T), its gradient dw/dq (size n) and the gradient's rate of
   /// change d/dt (dw/dq) = (d^2 w / dq^2) qdot (size n), for the manipulability sub-task.
@@ -53,5 +56,9 @@ class ArmModel {
   /// override it to share work between M and the bias.
   virtual VecQ forward_dynamics(const VecQ& q, const VecQ& qdot, const VecQ& u) const;
 };
+
+/// det(A), and A^-1 into `inverse`, of an m x m task-space matrix such as J J^T (1 <= m <= 3),
+/// by Eigen's closed forms for fixed sizes instead of the LU that the dynamic type would take.
+double invert_task_matrix(const MatXX& a, MatXX& inverse);
 
 }  // namespace tasksync

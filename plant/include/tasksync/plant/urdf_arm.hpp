@@ -35,6 +35,7 @@ class UrdfArmModel final : public ArmModel {
   VecX forward_kinematics(const VecQ& q) const override;
   MatXQ jacobian(const VecQ& q) const override;
   MatXQ jacobian_derivative(const VecQ& q, const VecQ& qdot) const override;
+  void task_kinematics(const VecQ& q, const VecQ& qdot, VecX& x, MatXQ& j, MatXQ& j_dot) const override;
   /// w = det(J J^T); dw/dq_k = 2 w tr((J J^T)^-1 J (dJ/dq_k)^T) with dJ/dq_k from the joint axes
   /// (the kinematic Hessian, e.g. Haviland & Corke 2023, "Manipulator differential kinematics
   /// II", eq. 8), and its exact rate from the axes' rates.
