@@ -2,7 +2,8 @@
 // START, RUNNING, STOP), the virtual clock's wait for each sample, a silent neighbour under both
 // clocks, draining, and an agent that joins a running group. The rest of the group is played
 // on the bus: a coordinator, and in-neighbours whose outputs are those of the in-process
-// simulation, each step released once the agent under test has published the same step.
+// simulation, each step released once the agent under test has published the same step. Last,
+// over real Cyclone DDS on loopback: the leader of an operator run restarted mid-run.
 
 #include "tasksync/distributed/agent_process.hpp"
 
@@ -13,6 +14,7 @@
 #include <regex>
 
 #include "runtime/run_helpers.hpp"
+#include "tasksync/transport/dds_transport.hpp"
 #include "tasksync/transport/memory_transport.hpp"
 
 namespace tasksync {
@@ -435,6 +437,36 @@ TEST(ProcessOptions, ParticipantLeaseGrowsWithTheGroupBeyondTwentyAgents) {
   for (std::size_t n = 20; n < 1024; ++n) {
     EXPECT_DOUBLE_EQ(participant_lease(n) / static_cast<double>(n + 1), participant_lease(20) / 21.0) << n;
   }
+}
+
+
+// The control topic keeps the newest sample per key for a late reader (transient-local, keep-last
+// 1). The leader of an operator run restarted after START and operator commands were published
+// must still find START: over real DDS, the commands' own key (the leader's) leaves key 0's START.
+TEST(AgentProcess, RestartedLeaderOfAnOperatorRunFindsStartOverDds) {
+  Fixture f("operator-target.yaml", {"duration=0.6"}, Clock::kRealtime);
+  f.options.run_id = "operator_restart" + std::to_string(getpid());
+  transport::DdsTransport coordinator(dds_options(f.options, {false, false, true, false}, {false, false, false, true}));
+  wire::RunControl start;
+  start.set_kind(wire::RunControl::START);
+  start.set_run_id(f.options.run_id);
+  const std::int64_t started_ns = realtime_ns() - 100'000'000;  // 0.1 s ago
+  start.set_start_wall_ns(started_ns);
+  coordinator.publish(Channel::kControl, wire::control_key(start), wire::encode_control(start));
+  wire::RunControl command;
+  command.set_kind(wire::RunControl::OPERATOR);
+  command.set_run_id(f.options.run_id);
+  command.set_agent(static_cast<std::uint32_t>(f.s.agents[f.s.operator_spec.agent].id));
+  command.mutable_command()->set_active(true);
+  for (const double p : {1.3, 0.95}) command.mutable_command()->add_target(p);
+  coordinator.publish(Channel::kControl, wire::control_key(command), wire::encode_control(command));
+  coordinator.flush();
+  // The restarted leader: reads control, writes status (its READY), as run_agent's endpoint does.
+  transport::DdsTransport net(dds_options(f.options, {false, false, false, true}, {false, false, true, false}));
+  AgentProcess agent(f.s, f.options, f.s.operator_spec.agent, net);
+  ASSERT_TRUE(agent.await_start()) << agent.report().error();
+  ASSERT_TRUE(agent.enter());
+  EXPECT_GE(agent.first_step(), 100);  // joined the running group, not started it
 }
 
 }  // namespace

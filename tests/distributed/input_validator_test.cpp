@@ -453,5 +453,23 @@ TEST_F(ControlValidation, RejectsBadFields) {
   EXPECT_EQ(verdict(2, bytes_of(m)), "bad_field");
 }
 
+
+// Operator commands go from the coordinator to the leader (agent 1 of operator-target), keyed by
+// the leader's id: an instance of their own on the control topic, apart from START's key 0.
+TEST_F(ControlValidation, OperatorCommandsAreKeyedByTheirLeader) {
+  scenario_ = load_scenario(test::scenario_path("operator-target.yaml"));
+  wire::RunControl m = message(wire::RunControl::OPERATOR, 1);
+  m.mutable_command()->set_active(true);
+  m.mutable_command()->add_target(1.3);
+  m.mutable_command()->add_target(0.95);
+  EXPECT_EQ(wire::control_key(m), 1u);
+  EXPECT_EQ(verdict(1, bytes_of(m)), "accepted");
+  EXPECT_EQ(verdict(0, bytes_of(m)), "wrong_sender");  // START's instance
+  EXPECT_EQ(verdict(2, bytes_of(m)), "wrong_sender");
+  m.set_agent(2);  // addressed to a follower, under its key
+  EXPECT_EQ(verdict(2, bytes_of(m)), "bad_field");
+  EXPECT_EQ(wire::control_key(message(wire::RunControl::START)), 0u);
+}
+
 }  // namespace
 }  // namespace tasksync

@@ -79,7 +79,7 @@ std::vector<ClockEstimate> probe_clocks(transport::Transport& net, const std::st
       probe.set_run_id(run_id);
       probe.set_probe_seq(seq);
       probe.set_probe_t1_ns(realtime_ns());  // stamped just before the send, which the round trip includes
-      net.publish(Channel::kControl, 0, wire::encode_control(probe));
+      net.publish(Channel::kControl, wire::control_key(probe), wire::encode_control(probe));
       net.flush();
       const auto give_up_at = std::chrono::steady_clock::now() + options.reply_timeout;
       while (!sink.replied && std::chrono::steady_clock::now() < give_up_at) {

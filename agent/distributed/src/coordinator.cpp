@@ -79,7 +79,7 @@ void Coordinator::on_operator_frame(std::string_view frame) {
   m.set_run_id(options_.run_id);
   m.set_agent(static_cast<std::uint32_t>(s_.agents[op.agent].id));
   wire::put_command(*command, *m.mutable_command());
-  net_.publish(Channel::kControl, 0, wire::encode_control(m));
+  net_.publish(Channel::kControl, wire::control_key(m), wire::encode_control(m));
   net_.flush();
 }
 
@@ -109,7 +109,7 @@ void Coordinator::publish_control(wire::RunControl::Kind kind, std::int64_t star
   m.set_run_id(options_.run_id);
   m.set_start_wall_ns(start_wall_ns);
   m.set_reason(reason);
-  net_.publish(Channel::kControl, 0, wire::encode_control(m));
+  net_.publish(Channel::kControl, wire::control_key(m), wire::encode_control(m));
   net_.flush();
 }
 

@@ -165,7 +165,7 @@ std::optional<ControlReject> ControlValidator::check_fields(std::uint32_t key, c
     if (key == 0) return ControlReject::kWrongSender;
     if (agent_index(scenario_, key) < 0) return ControlReject::kUnknownSender;
     if (m.agent() != key) return ControlReject::kSenderMismatch;
-  } else if (key != 0) {
+  } else if (key != control_key(m)) {  // 0; an operator command: its leader's id
     return ControlReject::kWrongSender;
   }
   bool fields_ok = true;

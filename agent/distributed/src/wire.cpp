@@ -233,6 +233,10 @@ std::vector<std::uint8_t> encode_control(const RunControl& control) {
   return bytes;
 }
 
+std::uint32_t control_key(const RunControl& control) {
+  return control.kind() == RunControl::OPERATOR ? control.agent() : 0;
+}
+
 bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control) {
   return control.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) &&
          control.kind() != RunControl::KIND_UNSPECIFIED;

@@ -63,7 +63,7 @@ const char* describe(ControlReject reason) {
     case ControlReject::kMalformed: return "does not parse";
     case ControlReject::kUnknownKind: return "no kind of the run protocol";
     case ControlReject::kWrongRun: return "for another run id";
-    case ControlReject::kWrongSender: return "a coordinator's kind not keyed 0, or an agent's keyed 0";
+    case ControlReject::kWrongSender: return "a coordinator's kind not keyed 0 (an operator command: not keyed by its leader), or an agent's keyed 0";
     case ControlReject::kUnknownSender: return "the key is no agent of the scenario";
     case ControlReject::kSenderMismatch: return "names another agent than its key";
     case ControlReject::kBadField: return "a field out of range for its kind";

@@ -86,7 +86,8 @@ class OutputValidator {
 
 /// Checks run-control messages of one run: size cap, parse, a known kind, the run id, and the
 /// sender and fields each kind allows: READY and CLOCK_REPLY from agent I keyed I; START, STOP
-/// and CLOCK_PROBE from the coordinator, key 0; clock stamps positive; under the real-time
+/// and CLOCK_PROBE from the coordinator, key 0; OPERATOR from the coordinator to the leader,
+/// keyed by the leader's id (wire::control_key); clock stamps positive; under the real-time
 /// clock START must name t = 0 in wall time. A new kind must get its rule here, else it is
 /// dropped as unknown_kind.
 class ControlValidator {

@@ -66,6 +66,11 @@ bool get_command(const wire::OperatorCommand& message, int task_dim, tasksync::O
 void put_operator_step(const OperatorReceipt& receipt, const tasksync::OperatorCounts& counts, wire::OperatorStep& out);
 
 std::vector<std::uint8_t> encode_control(const RunControl& control);
+/// The envelope key of a coordinator's message on the control topic: 0, but an operator command
+/// is keyed by its leader's id, an instance of its own. The topic keeps the newest sample per key
+/// (transient-local, keep-last 1), and that of key 0 must stay START (or STOP) for an agent that
+/// joins late, while the operator's commands keep coming.
+std::uint32_t control_key(const RunControl& control);
 bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control);
 
 /// Writes `counts` as {reason: count} into a report's map field (read back with add_named).

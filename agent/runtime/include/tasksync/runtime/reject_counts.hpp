@@ -35,7 +35,7 @@ enum class ControlReject {
   kMalformed,       ///< does not parse as RunControl
   kUnknownKind,     ///< no kind of the run protocol
   kWrongRun,        ///< another run id
-  kWrongSender,     ///< a coordinator's kind not keyed 0, or an agent's kind keyed 0
+  kWrongSender,     ///< a coordinator's kind not keyed 0 (OPERATOR: its leader), or an agent's keyed 0
   kUnknownSender,   ///< an agent's kind keyed by no agent of the scenario
   kSenderMismatch,  ///< an agent's kind whose agent field differs from the envelope key
   kBadField,        ///< a field out of range for the kind (e.g. a negative start time)
