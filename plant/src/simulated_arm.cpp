@@ -15,7 +15,8 @@ SimulatedArm::SimulatedArm(const ArmModel& model, const ArmState& initial, int s
       limits_(model.joint_limits()),
       plant_(model, substeps, effects_.friction),
       state_(initial),
-      applied_(VecQ::Zero(model.dof())) {
+      applied_(VecQ::Zero(model.dof())),
+      external_(VecQ::Zero(model.dof())) {
   const int n = model.dof();
   for (auto [v, name] : {std::pair{&initial.q, "q"}, {&initial.qdot, "qdot"}}) {
     if (v->size() != n) {
@@ -48,8 +49,13 @@ void SimulatedArm::command(const VecQ& u) {
   }
 }
 
+void SimulatedArm::push(const VecQ& tau_ext) {
+  assert(tau_ext.size() == external_.size());
+  external_ = tau_ext;
+}
+
 void SimulatedArm::tick(double dt) {
-  plant_.advance(state_, applied_, dt);
+  plant_.advance(state_, applied_ + external_, dt);
   // Mechanical stops: a joint that reaches its limit stops there (inelastic contact).
   for (int j = 0; j < state_.q.size(); ++j) {
     if (state_.q[j] < limits_.lower[j]) {

@@ -579,5 +579,21 @@ TEST(Distributed, OperatorRecordedInRealTimeReplaysInSimAndVirtualClock) {
   EXPECT_EQ(read_file(sim.path() / "operator.csv"), read_file(virtual_run.path() / "operator.csv"));
 }
 
+
+// Force mode replays the same way: the shipped recording (commands are positions in either mode)
+// through operator-force in `sim` and in `run --clock virtual`, bit for bit.
+TEST(Distributed, OperatorForceReplayUnderTheVirtualClockEqualsSim) {
+  const test::TempDir sim, virtual_run;
+  const std::string scenario = scenario_path("operator-force.yaml");
+  const std::string common = " --set duration=10.0 --set operator.trace=operator-trace.csv";
+  ASSERT_EQ(run_tasksync("sim " + scenario + common + " --out " + sim.path().string()).status, 0);
+  const auto replay = run_tasksync("run " + scenario + common + " --clock virtual --run-id " +
+                                   run_id("OperatorForceReplay") + " --out " + virtual_run.path().string());
+  ASSERT_EQ(replay.status, 0) << replay.output;
+  EXPECT_EQ(read_file(sim.path() / "timeseries.csv"), read_file(virtual_run.path() / "timeseries.csv"));
+  EXPECT_EQ(read_file(sim.path() / "operator.csv"), read_file(virtual_run.path() / "operator.csv"));
+  EXPECT_GT(test::read_json(sim.path() / "summary.json")["operator"]["applied"].get<long>(), 0);
+}
+
 }  // namespace
 }  // namespace tasksync

@@ -11,6 +11,7 @@
 
 #include "run_helpers.hpp"
 #include "tasksync/runtime/config_node.hpp"
+#include "tasksync/runtime/plant_spec.hpp"
 #include "tasksync/runtime/scenario.hpp"
 #include "tasksync/runtime/simulator.hpp"
 
@@ -200,18 +201,22 @@ TEST(OperatorTrace, RowsReadBackAsWritten) {
   EXPECT_THROW(read_operator_trace(dir.write("bad.csv", operator_csv_header(3)), 2), std::runtime_error);
 }
 
+/// What loading `scenario` with `--set set` says: the ConfigError's message, or "accepted".
+std::string load_verdict(const std::string& scenario, const std::string& set) {
+  try {
+    load_scenario(scenario, {set});
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
 TEST(OperatorScenario, ValidationNamesTheKey) {
   const std::string base = test::scenario_path("operator-target.yaml");
-  const auto message = [&](const std::string& set) {
-    try {
-      load_scenario(base, {set});
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
+  const auto message = [&](const std::string& set) { return load_verdict(base, set); };
   EXPECT_NE(message("operator.agent=9").find("no agent has id 9"), std::string::npos);
   EXPECT_NE(message("operator.mode=joystick").find("operator.mode"), std::string::npos);
+  EXPECT_NE(message("operator.force.stiffness=50").find("only with mode: force"), std::string::npos);
   EXPECT_NE(message("operator.limits.speed=-1").find("operator.limits.speed"), std::string::npos);
   EXPECT_NE(message("operator.limits.rate=5000").find("operator.limits.rate"), std::string::npos);
   EXPECT_NE(message("operator.limits.workspace.max=[0.5, 1.3]").find("max > min"), std::string::npos);
@@ -221,6 +226,60 @@ TEST(OperatorScenario, ValidationNamesTheKey) {
   EXPECT_NE(message("operator.trace=missing.csv").find("operator.trace"), std::string::npos);
   EXPECT_NE(message("operator.link.delay.offset=-1").find("operator.link"), std::string::npos);
   EXPECT_EQ(message("operator.release=0.3"), "accepted");
+}
+
+// Force mode's keys: each bad one names itself (the CLI exits 2 on a ConfigError).
+TEST(OperatorScenario, ForceKeysAreValidated) {
+  const std::string base = test::scenario_path("operator-force.yaml");
+  const auto message = [&](const std::string& set) { return load_verdict(base, set); };
+  EXPECT_NE(message("operator.force.stiffness=0").find("operator.force.stiffness"), std::string::npos);
+  EXPECT_NE(message("operator.force.stiffness=.nan").find("operator.force.stiffness"), std::string::npos);
+  EXPECT_NE(message("operator.force.damping=-1").find("operator.force.damping"), std::string::npos);
+  EXPECT_NE(message("operator.force.max=-2").find("operator.force.max"), std::string::npos);
+  EXPECT_NE(message("operator.force.spring=3").find("spring"), std::string::npos);
+  EXPECT_EQ(message("operator.force.damping=0"), "accepted");
+  const Scenario s = load_scenario(base);
+  EXPECT_EQ(s.operator_spec.mode, OperatorMode::kForce);
+  EXPECT_EQ(s.operator_spec.force.stiffness, 50.0);
+  // Defaults: a force block may leave any key out.
+  const Scenario defaults = load_scenario(test::scenario_path("operator-target.yaml"), {"operator.mode=force"});
+  EXPECT_EQ(defaults.operator_spec.force.max, OperatorForce{}.max);
+}
+
+// Force mode: Xd stays nominal; the pointer p starts at Xd and moves to the held target at
+// `speed`; F = K (p - X) + D (p' - X'), at most `max`; zero once let go.
+TEST(OperatorInput, ForceIsASpringDamperFromThePointerAndZeroOnceLetGo) {
+  OperatorSpec spec = box_spec();
+  spec.mode = OperatorMode::kForce;
+  spec.force = {50.0, 10.0, 20.0};
+  OperatorInput input(spec, kDt);
+  const TrajectorySample nominal = still_nominal();  // (1.2, 1.0), still
+  const Eigen::Vector2d at_rest = Eigen::Vector2d::Zero();
+  input.file(command(0, 0.0, true, Eigen::Vector2d(1.5, 1.0)));
+  OperatorReceipt receipt;
+  TrajectorySample xd = input.desired(0, nominal, receipt);
+  EXPECT_TRUE(receipt.applied);
+  EXPECT_EQ(xd.x, nominal.x);
+  // One step at 0.5 m/s: p = Xd + (0.0005, 0); p' = (0.5, 0).
+  Eigen::Vector2d f = input.force(nominal.x, at_rest);
+  EXPECT_NEAR(f[0], 50.0 * 0.0005 + 10.0 * 0.5, 1e-9);
+  EXPECT_NEAR(f[1], 0.0, 1e-12);
+  for (long k = 1; k < 1000; ++k) xd = input.desired(k, nominal, receipt);  // 0.3 m takes 0.6 s
+  EXPECT_EQ(xd.x, nominal.x);
+  EXPECT_EQ(xd.xdot, nominal.xdot);
+  f = input.force(nominal.x, at_rest);
+  EXPECT_NEAR(f[0], 50.0 * 0.3, 1e-9);  // p at the target, still
+  f = input.force(Eigen::Vector2d(1.5, 1.0), Eigen::Vector2d(0.1, -0.2));
+  EXPECT_NEAR(f[0], -1.0, 1e-9);  // the damper alone
+  EXPECT_NEAR(f[1], 2.0, 1e-9);
+  f = input.force(Eigen::Vector2d(0.9, 0.6), at_rest);  // 50 * 0.75 m = 37.5 N: clamped, same direction
+  EXPECT_NEAR(f.norm(), 20.0, 1e-9);
+  EXPECT_NEAR(f[1] / f[0], 0.4 / 0.6, 1e-9);
+  input.file(command(1, 1.0, false, Eigen::Vector2d::Zero()));
+  xd = input.desired(1000, nominal, receipt);
+  EXPECT_TRUE(receipt.applied);
+  EXPECT_EQ(xd.x, nominal.x);
+  EXPECT_EQ(input.force(Eigen::Vector2d(0.9, 0.6), Eigen::Vector2d(1.0, 1.0)), Eigen::Vector2d::Zero());
 }
 
 /// A hand-written operator.csv: hold (1.5, 0.8) from t = 1 s, let go at t = 6 s.
@@ -273,6 +332,77 @@ TEST(OperatorSim, LeaderTracksTheHeldTarget) {
   EXPECT_LT(summary["agents"]["1"]["tracking_error_final"].get<double>(), 0.02);
   EXPECT_EQ(summary["operator"]["applied"], 1);  // the release at 6 s lies beyond the run
   EXPECT_EQ(summary["operator"]["replayed"], true);
+}
+
+/// operator-force.yaml with a still Xd = (1.2, 1.0), agent 2 (two links: J invertible) as the
+/// leader, no sync and exact, fixed parameters: then at rest the leader is at a static balance
+/// of its controller (eq. 8) against the spring. Adaptation is off (Gamma^-1 = 1e-12) because
+/// eq. 9 integrates s, which is not zero at the balance: it would slowly absorb the force into
+/// the gravity estimates.
+std::vector<std::string> force_balance_overrides(const std::string& trace, double duration) {
+  return {"operator.agent=2", "sync.law=none", "trajectory.amplitude=[0, 0]",
+          "controller.gamma_inv.inertial=1e-12", "controller.gamma_inv.gravity=1e-12",
+          "controller.theta_hat0_scale=1.0", "operator.trace=" + trace,
+          "duration=" + std::to_string(duration)};
+}
+
+// The held pointer p = (1.5, 0.8) pulls the leader off its Xd to where eq. 8's restoring force
+// balances the spring. At rest (q' = 0, v and a constant) Y Theta = g, s = -v = J^-1 Lambda X~, so
+// eq. 8 plus tau_ext = J^T F gives (K_t Lambda (J J^T)^-1 + K_J) X~ = K_f (p - X), with J at the
+// balance: computed here from the model at the final q, not by the simulator. Once let go, F = 0
+// and the controller pulls the leader back to Xd.
+TEST(OperatorSim, ForceModeDeflectsTheLeaderToTheStaticBalance) {
+  test::TempDir dir;
+  const std::string trace = held_trace(dir);  // hold (1.5, 0.8) from t = 1 s, let go at t = 6 s
+  const std::string scenario = test::scenario_path("operator-force.yaml");
+  const Scenario held = load_scenario(scenario, force_balance_overrides(trace, 5.9));
+  ASSERT_TRUE(run_simulation(held, dir.path() / "held").ok);
+  const test::Csv csv = test::read_csv(dir.path() / "held" / "timeseries.csv");
+  const std::size_t last = rows_of(csv, 2).back();
+  const Eigen::Vector2d xd(1.2, 1.0), p(1.5, 0.8);
+  const Eigen::Vector2d x(csv.columns.at("x0")[last], csv.columns.at("x1")[last]);
+  EXPECT_EQ(csv.columns.at("xd0")[last], xd[0]);  // Xd stays nominal
+  EXPECT_EQ(csv.columns.at("xd1")[last], xd[1]);
+  const AgentSpec& leader = held.agents[1];
+  const std::unique_ptr<ArmModel> model = make_model(leader.plant);
+  const MatXQ j = model->jacobian(Eigen::Vector2d(csv.columns.at("q0")[last], csv.columns.at("q1")[last]));
+  const double kt = leader.gains.kt[0], lambda = leader.gains.lambda[0], kj = leader.gains.kj[0];
+  const double kf = held.operator_spec.force.stiffness;
+  const Eigen::Matrix2d controller = kt * lambda * (j * j.transpose()).inverse() + kj * Eigen::Matrix2d::Identity();
+  // The balance solved for X with this J: (K_c + K_f) X = K_c Xd + K_f p.
+  const Eigen::Vector2d balance = (controller + kf * Eigen::Matrix2d::Identity()).solve(controller * xd + kf * p);
+  const double deflection = (balance - xd).norm();
+  EXPECT_GT(deflection, 0.05);  // the spring moves the leader visibly ...
+  EXPECT_LT(deflection, (p - xd).norm());  // ... but not to the pointer
+  EXPECT_LT(kf * (p - balance).norm(), held.operator_spec.force.max);  // the spring, unclamped
+  // 4.3 s after p reached the target (0.72 s at 0.5 m/s), 40 times the slowest closed-loop
+  // time constant 1/Lambda: 1 % of the deflection covers what is left of the transient.
+  EXPECT_LT((x - balance).norm(), 0.01 * deflection) << "x " << x.transpose() << " balance " << balance.transpose();
+
+  const Scenario released = load_scenario(scenario, force_balance_overrides(trace, 9.0));
+  ASSERT_TRUE(run_simulation(released, dir.path() / "released").ok);
+  const test::Csv after = test::read_csv(dir.path() / "released" / "timeseries.csv");
+  const std::size_t end = rows_of(after, 2).back();
+  EXPECT_LT(std::hypot(after.columns.at("x0")[end] - xd[0], after.columns.at("x1")[end] - xd[1]), 1e-3);
+}
+
+// A recorded force-mode run replays bit for bit: the force is recomputed from the recorded
+// commands and the (deterministic) state.
+TEST(OperatorSim, ForceModeReplayIsBitForBit) {
+  test::TempDir dir;
+  const std::string scenario = test::scenario_path("operator-force.yaml");
+  const auto simulate_force = [&](const std::string& trace, const std::string& out) {
+    const Scenario s = load_scenario(scenario, {"operator.trace=" + trace, "duration=9.0"});
+    const SimulationResult result = run_simulation(s, dir.path() / out);
+    EXPECT_TRUE(result.ok) << result.error;
+  };
+  simulate_force(held_trace(dir), "first");
+  const std::filesystem::path recorded = dir.path() / "first" / "operator.csv";
+  simulate_force(recorded.string(), "replay");
+  const std::string first = read_file(dir.path() / "first" / "timeseries.csv");
+  EXPECT_FALSE(first.empty());
+  EXPECT_EQ(first, read_file(dir.path() / "replay" / "timeseries.csv"));
+  EXPECT_EQ(read_file(recorded), read_file(dir.path() / "replay" / "operator.csv"));
 }
 
 TEST(OperatorSim, ReplayOfARecordingIsBitForBit) {

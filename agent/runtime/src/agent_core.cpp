@@ -18,6 +18,8 @@ void AgentCore::compute_torque(SyncLaw law, double ks, std::span<const Neighbour
   controller_.compute_torque(sync_torque(law, ks, state_.r, neighbours), state_);
 }
 
+void AgentCore::push(const VecX& force) { device_->push(state_.j.transpose() * force); }
+
 void AgentCore::advance(double dt) {
   controller_.update_parameters(dt, state_);
   device_->command(state_.u);

@@ -38,6 +38,11 @@ StepStatus AgentNode::begin_step(long k, OutputSample& out) {
   desired_ = scenario_.trajectory.at(t);
   if (operator_) desired_ = operator_->desired(k, desired_, operator_receipt_);
   const StepStatus status = core_.compute_output(desired_);
+  // Force mode: the operator's pull on the leader over [t_k, t_k+1], from X and X' = J q' at t_k.
+  if (operator_ && scenario_.operator_spec.mode == OperatorMode::kForce) {
+    operator_force_ = operator_->force(core_.state().x, core_.state().j * core_.arm().qdot);
+    core_.push(operator_force_);
+  }
   out.sender = core_.id();
   out.step = k;
   out.send_time = t;

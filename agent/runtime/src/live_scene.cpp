@@ -35,7 +35,8 @@ nlohmann::json live_scene(const Scenario& s) {
   // The page shows the drag ring of a live operator (docs/operator.md); a replayed trace has none.
   const OperatorSpec& op = s.operator_spec;
   if (op.enabled() && op.trace.empty()) {
-    scene["operator"] = {{"agent", s.agents[op.agent].id}, {"mode", "target"},
+    scene["operator"] = {{"agent", s.agents[op.agent].id},
+                         {"mode", op.mode == OperatorMode::kForce ? "force" : "target"},
                          {"workspace", {{"min", vector_json(op.workspace_min)}, {"max", vector_json(op.workspace_max)}}}};
   }
   return scene;

@@ -183,7 +183,7 @@ void OperatorInput::apply(long k, const TrajectorySample& nominal, OperatorRecei
   const double elapsed = active_ ? (k - previous_applied_step_) * dt_ : dt_;
   receipt.rate_limited = (clamped - from).norm() > spec_.speed * elapsed;
   counts_.rate_limited += receipt.rate_limited;
-  if (!active_) point_ = x_;  // taking hold: start from where Xd is
+  if (!active_) point_ = x_;  // taking hold: start from where Xd is (force mode: the nominal Xd)
   target_ = clamped;
   active_ = true;
   engaged_ = true;
@@ -202,6 +202,12 @@ TrajectorySample OperatorInput::desired(long k, const TrajectorySample& nominal,
   }
   previous_applied_step_ = last_applied_step_;
   if (take_due(k, receipt)) apply(k, nominal, receipt);
+  if (spec_.mode == OperatorMode::kForce) {
+    // Xd stays nominal: the force is a disturbance the leader's controller rejects (eq. 14).
+    engaged_ = false;
+    if (active_) step_point();
+    return nominal;
+  }
   if (!engaged_) return nominal;
 
   if (!active_) {
@@ -222,14 +228,31 @@ TrajectorySample OperatorInput::desired(long k, const TrajectorySample& nominal,
   // The held target, approached at no more than `speed`; then a critically damped filter (poles
   // at -1/smoothing). Its impulse response is positive with unit area, so |Xd'| stays within the
   // rate-limited point's speed once Xd' is.
-  const VecX step = target_ - point_;
-  const double reach = spec_.speed * dt_;
-  point_ += step.norm() > reach ? (reach / step.norm()) * step : step;
+  step_point();
   const double w = 1.0 / spec_.smoothing;
   const VecX xddot = w * w * (point_ - x_) - 2.0 * w * xdot_;
   const TrajectorySample out{x_, xdot_, xddot};
   xdot_ += xddot * dt_;  // semi-implicit Euler to t_{k+1}
   x_ += xdot_ * dt_;
+  return out;
+}
+
+void OperatorInput::step_point() {
+  const VecX step = target_ - point_;
+  const double reach = spec_.speed * dt_;
+  const VecX increment = step.norm() > reach ? VecX((reach / step.norm()) * step) : step;
+  point_ += increment;
+  point_dot_ = increment / dt_;
+}
+
+VecX OperatorInput::force(const VecX& x, const VecX& xdot) const {
+  if (spec_.mode != OperatorMode::kForce || !active_) return VecX::Zero(x.size());
+  // A spring-damper between the pointer and the end effector (a virtual coupling): damping on the
+  // relative rate, so that a pointer moving with the arm does not drag it.
+  const OperatorForce& f = spec_.force;
+  VecX out = f.stiffness * (point_ - x) + f.damping * (point_dot_ - xdot);
+  const double norm = out.norm();
+  if (norm > f.max) out *= f.max / norm;
   return out;
 }
 

@@ -687,12 +687,26 @@ void check_graph(const ConfigNode& root, const CommunicationGraph& graph) {
 /// The `operator` block (docs/operator.md): the leader, the link from the coordinator, the limits
 /// and filters, and an optional recorded trace to replay.
 OperatorSpec parse_operator(const ConfigNode& node, const std::map<int, int>& index_of_id, const Scenario& s) {
-  node.expect_keys({"agent", "mode", "link", "limits", "smoothing", "release", "trace", "script"});
+  node.expect_keys({"agent", "mode", "force", "link", "limits", "smoothing", "release", "trace", "script"});
   OperatorSpec op;
   op.agent = agent_index(node["agent"], index_of_id);
   const int m = s.trajectory.dim();
-  if (auto mode = node.find("mode"); mode && mode->text() != "target") {
-    mode->fail("expected target (force mode is not built: docs/operator.md), got '" + mode->text() + "'");
+  if (auto mode = node.find("mode")) {
+    if (mode->text() == "force") {
+      op.mode = OperatorMode::kForce;
+    } else if (mode->text() != "target") {
+      mode->fail("expected target or force, got '" + mode->text() + "'");
+    }
+  }
+  if (auto force = node.find("force")) {
+    if (op.mode != OperatorMode::kForce) force->fail("expected only with mode: force");
+    force->expect_keys({"stiffness", "damping", "max"});
+    if (auto k = force->find("stiffness")) op.force.stiffness = k->positive_number();
+    if (auto d = force->find("damping")) {
+      op.force.damping = d->number();
+      if (op.force.damping < 0.0) d->fail("expected a damping >= 0 [N s/m]");
+    }
+    if (auto max = force->find("max")) op.force.max = max->positive_number();
   }
   if (auto link = node.find("link")) {
     link->expect_keys({"delay", "jitter", "loss", "duplicate", "reorder", "faults", "seed"});

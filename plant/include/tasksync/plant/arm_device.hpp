@@ -19,6 +19,11 @@ class ArmDevice {
   virtual void command(const VecQ& u) = 0;
   /// One servo period of dt [s]: apply the commanded torque, then sense.
   virtual void tick(double dt) = 0;
+  /// A joint torque from outside the arm [N m], held over the following periods until replaced:
+  /// the operator's force in force mode, tau_ext = J^T F (docs/operator.md). It adds to the
+  /// commanded torque in the dynamics, unsaturated (a hardware backend would render it with its
+  /// motors).
+  virtual void push(const VecQ& tau_ext) = 0;
 };
 
 /// What makes a simulated arm behave like hardware. Every effect is off by default (an ideal arm).
@@ -42,10 +47,12 @@ class SimulatedArm final : public ArmDevice {
   const ArmState& sensed() const override { return sensed_; }
   void command(const VecQ& u) override;
   void tick(double dt) override;
+  void push(const VecQ& tau_ext) override;
 
   /// The arm's true state (what the sensors approximate).
   const ArmState& true_state() const { return state_; }
-  /// The torque the joints received over the last period, after saturation [N m].
+  /// The torque the joints received over the last period, after saturation [N m]; push()'s is
+  /// not part of it.
   const VecQ& applied_torque() const { return applied_; }
 
  private:
@@ -56,6 +63,7 @@ class SimulatedArm final : public ArmDevice {
   ArmPlant plant_;
   ArmState state_, sensed_;
   VecQ applied_;
+  VecQ external_;         ///< push()'s torque [N m]
   VecQ previous_angles_;  ///< sensed angles of the previous tick, for the rate estimate
 };
 

@@ -30,8 +30,11 @@ class AgentCore {
   StepStatus compute_output(const TrajectorySample& desired);
   /// Phase 2 at t_k: tau_i from the neighbours' r_j, then u (eq. 8). The neighbour span is read.
   void compute_torque(SyncLaw law, double ks, std::span<const NeighbourOutput> neighbours);
+  /// A task-space force on the end effector from outside [N], size m: tau_ext = J^T F with J at
+  /// t_k (compute_output's), held by the device until the next push.
+  void push(const VecX& force);
   /// Advances over [t_k, t_k + dt]: Theta_hat by eq. 9 (explicit Euler), the device by one servo
-  /// period under u.
+  /// period under u (and the pushed torque).
   void advance(double dt);
 
  private:

@@ -69,6 +69,9 @@ class AgentNode {
   void file_operator(const OperatorCommand& command) { operator_->file(command); }
   /// The operator's command applied at the step begun last (applied == false: none).
   const OperatorReceipt& operator_receipt() const { return operator_receipt_; }
+  /// Force mode: the operator's force on the end effector over the step begun last [N] (empty
+  /// otherwise).
+  const VecX& operator_force() const { return operator_force_; }
   /// Real-time clock: when that command was applied [ns, CLOCK_REALTIME], for its latency.
   void stamp_operator_applied(std::int64_t wall_ns) {
     if (operator_receipt_.applied) operator_receipt_.wall_applied_ns = wall_ns;
@@ -103,6 +106,7 @@ class AgentNode {
   TrajectorySample desired_;  ///< Xd at the step begun last
   std::optional<OperatorInput> operator_;  ///< the leader's operator input
   OperatorReceipt operator_receipt_;
+  VecX operator_force_;
   bool in_graph_;             ///< false while a joining node is still off its path
   long step_ = -1;
 };

@@ -1,8 +1,9 @@
 #pragma once
 // A human operator driving one agent, the leader (the paper's future work, Section VII: a human in
 // the closed loop). The operator's commands reach the leader through a link model like any r_j;
-// the leader turns what arrives into a desired trajectory Xd(t) with Xd' and Xd'' (what eq. 5-9
-// need), within the configured limits. The followers hear of the operator only through the graph.
+// within the configured limits the leader turns what arrives into a desired trajectory Xd(t) with
+// Xd' and Xd'' (what eq. 5-9 need; target mode), or into a force on its end effector, a spring
+// from the pointer (force mode). The followers hear of the operator only through the graph.
 // Every choice the paper leaves open is listed in docs/operator.md.
 
 #include <cstdint>
@@ -36,8 +37,24 @@ struct ScriptedFrame {
   std::string frame;
 };
 
+/// What the operator's pointer does to the leader.
+enum class OperatorMode {
+  kTarget,  ///< sets its desired position Xd
+  kForce,   ///< pulls its end effector: tau_ext = J^T F, F a spring-damper from the pointer
+};
+
+/// Force mode's coupling of the pointer p to the leader's end effector X:
+/// F = stiffness (p - X) + damping (p' - X'), |F| <= max.
+struct OperatorForce {
+  double stiffness = 50.0;  ///< K_f [N/m]
+  double damping = 10.0;    ///< D_f [N s/m]
+  double max = 20.0;        ///< largest |F| [N]
+};
+
 struct OperatorSpec {
   int agent = -1;             ///< the leader's 0-based index in Scenario::agents; -1: no operator
+  OperatorMode mode = OperatorMode::kTarget;
+  OperatorForce force;        ///< force mode only
   netem::LinkModelSpec link;  ///< coordinator -> leader: delay T(t) and impairments
   double speed = 0.5;         ///< largest |Xd'| the operator may command [m/s]
   VecX workspace_min, workspace_max;  ///< the box targets are clamped into [m], size m
@@ -102,8 +119,12 @@ class OperatorInput {
   /// while replaying a trace.
   void file(const OperatorCommand& command);
   /// Xd, Xd', Xd'' at step k, t = k dt, from the nominal trajectory's sample and what arrived by
-  /// t; `receipt` says what was applied. Steps must come in order, once each.
+  /// t (force mode: the nominal ones); `receipt` says what was applied. Steps must come in order,
+  /// once each.
   TrajectorySample desired(long k, const TrajectorySample& nominal, OperatorReceipt& receipt);
+  /// Force mode: the operator's force on the end effector at X, X' over the step desired() began
+  /// [N]; zero while not held (and in target mode).
+  VecX force(const VecX& x, const VecX& xdot) const;
   const OperatorCounts& counts() const { return counts_; }
   bool replaying() const { return replaying_; }
 
@@ -115,6 +136,8 @@ class OperatorInput {
   /// The newest command due by step k into `receipt`, the others counted as floods.
   bool take_due(long k, OperatorReceipt& receipt);
   void apply(long k, const TrajectorySample& nominal, OperatorReceipt& receipt);
+  /// Moves the pointer p one step towards the held target, at no more than `speed`.
+  void step_point();
 
   const OperatorSpec& spec_;
   double dt_;
@@ -131,6 +154,7 @@ class OperatorInput {
   long previous_applied_step_ = -1; ///< the one before it (the speed check)
   VecX target_;           ///< the applied target [m]
   VecX point_;            ///< the target rate-limited to `speed` [m]
+  VecX point_dot_;        ///< its rate over the step [m/s] (force mode's damping)
   VecX x_, xdot_;         ///< Xd and Xd' at the step [m], [m/s]; integrated while held
   VecX offset_, offset_dot_;  ///< Xd - nominal Xd and its rate, integrated while returning
 };
