@@ -370,7 +370,8 @@ TEST(OperatorSim, ForceModeDeflectsTheLeaderToTheStaticBalance) {
   const double kf = held.operator_spec.force.stiffness;
   const Eigen::Matrix2d controller = kt * lambda * (j * j.transpose()).inverse() + kj * Eigen::Matrix2d::Identity();
   // The balance solved for X with this J: (K_c + K_f) X = K_c Xd + K_f p.
-  const Eigen::Vector2d balance = (controller + kf * Eigen::Matrix2d::Identity()).solve(controller * xd + kf * p);
+  const Eigen::Matrix2d pulled = controller + kf * Eigen::Matrix2d::Identity();
+  const Eigen::Vector2d balance = pulled.partialPivLu().solve(controller * xd + kf * p);
   const double deflection = (balance - xd).norm();
   EXPECT_GT(deflection, 0.05);  // the spring moves the leader visibly ...
   EXPECT_LT(deflection, (p - xd).norm());  // ... but not to the pointer
