@@ -46,6 +46,7 @@ tasksync_test(runtime_tests
   runtime/link_health_test.cpp
   runtime/agent_node_test.cpp
   runtime/operator_input_test.cpp
+  runtime/reference_relay_test.cpp
   runtime/step_bounds_test.cpp
   runtime/provenance_test.cpp
   runtime/simulator_test.cpp

@@ -13,6 +13,7 @@ add_library(tasksync_runtime
   src/agent_node.cpp
   src/live_scene.cpp
   src/operator_input.cpp
+  src/reference_relay.cpp
   src/run_recorder.cpp
   src/timeseries_writer.cpp
   src/simulator.cpp)

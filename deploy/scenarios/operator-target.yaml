@@ -15,3 +15,6 @@ operator:
     workspace: {min: [0.9, 0.6], max: [1.6, 1.3]}
   smoothing: 0.1        # target filter time constant [s]
   release: 0.5          # return to the nominal Xd after letting go, time constant [s]
+  # The leader's reference relayed through the graph (delayed like r_j): the followers follow the
+  # operator too. CHOICE: the leader's own smoothing.
+  followers: {share: true, smoothing: 0.1}

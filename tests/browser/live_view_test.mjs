@@ -5,7 +5,7 @@
 // --measure it also reports the page's update rate (no timing assertions: docs/live-view.md).
 // With --drag X,Y (a scenario with an operator) it drags the leader's ring to (X, Y) with the
 // mouse, holds it, lets go, and checks from operator.csv and timeseries.csv that the leader
-// received the target and went there.
+// received the target and went there, and that every follower went there with it.
 //
 // node live_view_test.mjs --tasksync BIN --scenario FILE --out DIR [--set key=value]...
 //                         [--clock realtime|virtual] [--timeout SECONDS]
@@ -177,12 +177,26 @@ if (dragTarget) {
     const at = name => names.indexOf(name);
     const leader = leaderOfRun();
     const release = releasedAt[col("t")];
-    const near = series.map(r => r.split(",").map(Number))
-      .filter(r => r[at("agent")] === leader && r[at("t")] > release - 1.0 && r[at("t")] <= release)
-      .map(r => Math.hypot(...applied.map((c, k) => r[at(`x${k}`)] - c)));
-    const mean = near.reduce((a, b) => a + b, 0) / Math.max(near.length, 1);
+    const lastSecond = series.map(r => r.split(",").map(Number)).filter(r => r[at("t")] > release - 1.0 && r[at("t")] <= release);
+    const meanOf = values => values.reduce((a, b) => a + b, 0) / Math.max(values.length, 1);
+    const distance = (r, point) => Math.hypot(...applied.map((_, k) => r[at(`x${k}`)] - point[k]));
+    const leaderRows = lastSecond.filter(r => r[at("agent")] === leader);
+    const near = leaderRows.map(r => distance(r, applied));
+    const mean = meanOf(near);
     console.log(`live_view_test: leader ${leader} within ${mean.toFixed(4)} m (mean over ${near.length} rows) of the target in the second before the release`);
     if (near.length < 10 || !(mean < 0.05)) fail(`the leader did not follow the drag: mean distance ${mean} m over ${near.length} rows`);
+    // The followers, who know the operator only through the graph (operator.followers.share):
+    // each arm with the leader's over that second.
+    const leaderAt = new Map(leaderRows.map(r => [r[at("t")], applied.map((_, k) => r[at(`x${k}`)])]));
+    const followers = new Map();
+    for (const r of lastSecond.filter(r => r[at("agent")] !== leader && leaderAt.has(r[at("t")]))) {
+      followers.set(r[at("agent")], [...(followers.get(r[at("agent")]) ?? []), distance(r, leaderAt.get(r[at("t")]))]);
+    }
+    if (followers.size === 0) fail("no follower rows in the second before the release");
+    for (const [id, d] of followers) {
+      console.log(`live_view_test: follower ${id} within ${meanOf(d).toFixed(4)} m (mean over ${d.length} rows) of the leader in that second`);
+      if (d.length < 10 || !(meanOf(d) < 0.05)) fail(`follower ${id} did not synchronize to the drag: mean distance ${meanOf(d)} m`);
+    }
   }
 }
 

@@ -38,8 +38,9 @@ std::vector<std::uint8_t> bytes_of(const wire::AgentOutput& sample) { return bat
 /// Agent 1 of the paper's ring receives from agents 2 and 4; agent 3 is no neighbour of it.
 class OutputValidation : public ::testing::Test {
  protected:
-  explicit OutputValidation(std::vector<std::string> overrides = {})
-      : scenario_(load_scenario(test::scenario_path("paper-sim-delay25.yaml"), overrides)),
+  explicit OutputValidation(std::vector<std::string> overrides = {},
+                            const std::string& scenario = "paper-sim-delay25.yaml")
+      : scenario_(load_scenario(test::scenario_path(scenario), overrides)),
         node_(scenario_, 0, Pacing::kVirtual),
         validator_(scenario_, node_, nullptr) {}  // the log has its own test
 
@@ -130,11 +131,11 @@ TEST_F(OutputValidation, CapsTheSizeBeforeParsing) {
   longest.set_send_time(1.0);  // 0.0 is the default, which proto3 does not encode
   longest.set_wall_send_ns(-1);
   for (int i = 0; i < kMaxIncomingLinks; ++i) longest.add_hears(std::numeric_limits<std::uint32_t>::max());
-  EXPECT_EQ(bytes_of(longest).size(), wire::max_batch_bytes(2, 1));
+  EXPECT_EQ(bytes_of(longest).size(), wire::max_batch_bytes(2, false, 1));
   wire::OutputBatch full;
   for (long k = 0; k < kMaxOutputBatch; ++k) *full.add_samples() = longest;
-  EXPECT_EQ(bytes_of(full).size(), wire::max_batch_bytes(2, kMaxOutputBatch));
-  EXPECT_EQ(validator_.size_cap(), wire::max_batch_bytes(2, kMaxOutputBatch) + 64);
+  EXPECT_EQ(bytes_of(full).size(), wire::max_batch_bytes(2, false, kMaxOutputBatch));
+  EXPECT_EQ(validator_.size_cap(), wire::max_batch_bytes(2, false, kMaxOutputBatch) + 64);
 
   wire::AgentOutput big = output(2, 0);
   for (int i = 0; i < 400; ++i) big.add_r(0.0);  // would parse (and fail the dimension)
@@ -231,6 +232,59 @@ TEST_F(OutputValidationTightBound, TheBoundComesFromTheScenario) {
   EXPECT_EQ(verdict(2, bytes_of(m)), "out_of_bound");
   m.set_r(0, -2.0);
   EXPECT_EQ(verdict(2, bytes_of(m)), "accepted");
+}
+
+TEST_F(OutputValidation, RejectsAReferenceTheScenarioDoesNotShare) {
+  wire::AgentOutput m = output(2, 0);
+  for (double v : {0.1, -0.2, 1.0, 0.0}) m.add_reference(v);
+  EXPECT_EQ(verdict(2, bytes_of(m)), "wrong_dimension");
+}
+
+/// Agent 1 is operator-target.yaml's leader, and every agent shares a reference [o (2); h; tau].
+class OutputValidationSharedReference : public OutputValidation {
+ protected:
+  OutputValidationSharedReference() : OutputValidation({}, "operator-target.yaml") {}
+  wire::AgentOutput output_with(std::uint32_t sender, long step, std::initializer_list<double> reference) const {
+    wire::AgentOutput m = output(sender, step);
+    for (double v : reference) m.add_reference(v);
+    return m;
+  }
+};
+
+TEST_F(OutputValidationSharedReference, AcceptsAReferenceOfMPlusTwoAndItReachesTheNode) {
+  ASSERT_TRUE(scenario_.operator_spec.shares_reference());
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {0.1, -0.2, 1.0, 0.0}))), "accepted");
+  ASSERT_EQ(validator_.accepted().size(), 1u);
+  EXPECT_TRUE(test::matrices_near(validator_.accepted()[0].sample.reference, Eigen::Vector4d(0.1, -0.2, 1.0, 0.0), 0.0));
+  // The cap counts the reference: its longest encoding is 2 + 8 (m + 2) bytes more.
+  wire::AgentOutput longest = output_with(2, 0, {0.1, -0.2, 1.0, 0.0});
+  longest.set_sender(std::numeric_limits<std::uint32_t>::max());
+  longest.set_step(std::numeric_limits<std::uint64_t>::max());
+  longest.set_send_time(1.0);
+  longest.set_wall_send_ns(-1);
+  for (int i = 0; i < kMaxIncomingLinks; ++i) longest.add_hears(std::numeric_limits<std::uint32_t>::max());
+  EXPECT_EQ(bytes_of(longest).size(), wire::max_batch_bytes(2, true, 1));
+  EXPECT_EQ(wire::max_batch_bytes(2, true, 1), wire::max_batch_bytes(2, false, 1) + 2 + 8 * 4);
+  EXPECT_EQ(validator_.size_cap(), wire::max_batch_bytes(2, true, kMaxOutputBatch) + 64);
+}
+
+TEST_F(OutputValidationSharedReference, DropsAMissingWrongSizedNonFiniteOrOutOfRangeReference) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(verdict(2, bytes_of(output(2, 0))), "wrong_dimension");
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {0.1, -0.2, 1.0}))), "wrong_dimension");
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {0.1, -0.2, 1.0, 0.0, 0.0}))), "wrong_dimension");
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {nan, -0.2, 1.0, 0.0}))), "non_finite");
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {0.1, inf, 0.0, 0.0}))), "non_finite");
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {0.1, -0.2, nan, 0.0}))), "non_finite");
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {0.1, -0.2, 0.0, -inf}))), "non_finite");
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {2e3, -0.2, 0.0, 0.0}))), "out_of_bound");
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {0.1, -0.2, 1.5, 0.0}))), "out_of_bound");  // h in [0, 1]
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {0.1, -0.2, -0.1, 0.0}))), "out_of_bound");
+  EXPECT_EQ(verdict(2, bytes_of(output_with(2, 0, {0.1, -0.2, 1.0, 0.5}))), "out_of_bound");  // tau after t = 0
+  EXPECT_EQ(rejected(0)[SampleReject::kWrongDimension], 3);
+  EXPECT_EQ(rejected(0)[SampleReject::kNonFinite], 4);
+  EXPECT_EQ(rejected(0)[SampleReject::kOutOfBound], 4);
+  EXPECT_EQ(node_.links()[0].newest_step(), -1);  // none was filed
 }
 
 TEST_F(OutputValidation, RejectsWallStampsThatAreNoRealtimeClock) {

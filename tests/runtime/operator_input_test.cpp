@@ -221,6 +221,12 @@ TEST(OperatorScenario, ValidationNamesTheKey) {
   EXPECT_NE(message("operator.trace=missing.csv").find("operator.trace"), std::string::npos);
   EXPECT_NE(message("operator.link.delay.offset=-1").find("operator.link"), std::string::npos);
   EXPECT_EQ(message("operator.release=0.3"), "accepted");
+  // operator.followers (ReferenceRelay).
+  EXPECT_NE(message("operator.followers.smoothing=0.001").find("operator.followers.smoothing"), std::string::npos);
+  EXPECT_NE(message("operator.followers.share=perhaps").find("operator.followers.share"), std::string::npos);
+  EXPECT_NE(message("operator.followers.gain=5").find("gain"), std::string::npos);  // no such key
+  EXPECT_EQ(message("operator.followers.smoothing=0.3"), "accepted");
+  EXPECT_TRUE(load_scenario(base).operator_spec.shares_reference());
 }
 
 /// A hand-written operator.csv: hold (1.5, 0.8) from t = 1 s, let go at t = 6 s.

@@ -29,16 +29,17 @@ double time_tolerance(double dt) { return 1e-6 * dt; }
 
 }  // namespace
 
-std::size_t output_size_cap(int task_dim) {
-  return max_batch_bytes(task_dim, static_cast<int>(kMaxOutputBatch)) + 64;
+std::size_t output_size_cap(int task_dim, bool shares_reference) {
+  return max_batch_bytes(task_dim, shares_reference, static_cast<int>(kMaxOutputBatch)) + 64;
 }
 
 OutputValidator::OutputValidator(const Scenario& scenario, AgentNode& node, std::FILE* log)
     : scenario_(scenario),
       node_(node),
       log_file_(log),
-      size_cap_(output_size_cap(scenario.trajectory.dim())),
-      task_dim_(scenario.trajectory.dim()) {}
+      size_cap_(output_size_cap(scenario.trajectory.dim(), scenario.operator_spec.shares_reference())),
+      task_dim_(scenario.trajectory.dim()),
+      reference_size_(scenario.operator_spec.shares_reference() ? task_dim_ + 2 : 0) {}
 
 OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) {
   accepted_count_ = 0;
@@ -77,6 +78,8 @@ OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uin
       sample.r[i] = m.r(i);
       sample.x[i] = m.x(i);
     }
+    sample.reference.resize(reference_size_);
+    for (int i = 0; i < reference_size_; ++i) sample.reference[i] = m.reference(i);
     sample.hears_count = m.hears_size();
     for (int i = 0; i < sample.hears_count; ++i) sample.hears[i] = static_cast<int>(m.hears(i));
     out.wall_send_ns = m.wall_send_ns();
@@ -90,7 +93,8 @@ OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uin
 std::optional<SampleReject> OutputValidator::check_fields(const AgentOutput& m, const IncomingLink& link,
                                                           std::uint32_t key) const {
   if (m.sender() != key) return SampleReject::kSenderMismatch;
-  if (m.r_size() != task_dim_ || m.x_size() != task_dim_ || m.hears_size() > kMaxIncomingLinks) {
+  if (m.r_size() != task_dim_ || m.x_size() != task_dim_ || m.reference_size() != reference_size_ ||
+      m.hears_size() > kMaxIncomingLinks) {
     return SampleReject::kWrongDimension;
   }
   if (!std::isfinite(m.send_time())) return SampleReject::kNonFinite;
@@ -100,6 +104,18 @@ std::optional<SampleReject> OutputValidator::check_fields(const AgentOutput& m, 
       if (!std::isfinite(v)) return SampleReject::kNonFinite;
       if (std::abs(v) > bound) return SampleReject::kOutOfBound;
     }
+  }
+  if (reference_size_ > 0) {
+    // [o; h; tau]: o within the bound, h weighs its anchored part in [0, 1], and nobody relays
+    // a leader's reference from after the sample was sent.
+    for (const double v : m.reference()) {
+      if (!std::isfinite(v)) return SampleReject::kNonFinite;
+    }
+    for (int i = 0; i < task_dim_; ++i) {
+      if (std::abs(m.reference(i)) > bound) return SampleReject::kOutOfBound;
+    }
+    const double h = m.reference(task_dim_), tau = m.reference(task_dim_ + 1);
+    if (h < 0.0 || h > 1.0 || tau > m.send_time() + time_tolerance(scenario_.dt)) return SampleReject::kOutOfBound;
   }
   // Latencies are measured as now - wall_send_ns: a positive stamp keeps that from overflowing.
   if (m.wall_send_ns() <= 0) return SampleReject::kBadWallStamp;

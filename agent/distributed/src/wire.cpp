@@ -69,6 +69,7 @@ void append_output(const OutputSample& s, Codec& codec) {
   m.set_send_time(s.send_time);
   put(s.r, m.mutable_r());
   put(s.x, m.mutable_x());
+  put(s.reference, m.mutable_reference());
   m.mutable_hears()->Clear();
   for (int i = 0; i < s.hears_count; ++i) m.add_hears(static_cast<std::uint32_t>(s.hears[i]));
 }
@@ -78,7 +79,7 @@ int output_batch_size(const Codec& codec) { return codec.outputs.samples_size();
 std::span<const std::uint8_t> encode_outputs(std::int64_t wall_send_ns, Codec& codec) {
   for (AgentOutput& m : *codec.outputs.mutable_samples()) m.set_wall_send_ns(wall_send_ns);
   // No reallocation as the steps' varints grow.
-  codec.buffer.reserve(max_batch_bytes(kMaxTaskDim, static_cast<int>(kMaxOutputBatch)));
+  codec.buffer.reserve(max_batch_bytes(kMaxTaskDim, true, static_cast<int>(kMaxOutputBatch)));
   const auto bytes = serialize(codec.outputs, codec);
   codec.outputs.mutable_samples()->Clear();
   return bytes;

@@ -11,7 +11,12 @@ AgentNode::AgentNode(const Scenario& scenario, int index, Pacing pacing, bool jo
       bounds_(scenario, pacing, index),
       core_(scenario.agents[index], scenario.substeps),
       in_graph_(!joining) {
-  if (scenario.operator_spec.agent == index) operator_.emplace(scenario.operator_spec, scenario.dt);
+  const OperatorSpec& op = scenario.operator_spec;
+  if (op.agent == index) {
+    operator_.emplace(op, scenario.dt);
+  } else if (op.shares_reference()) {
+    relay_.emplace(op.followers, scenario.trajectory, scenario.dt);
+  }
   const CommunicationGraph graph = scenario.graph();
   const std::vector<int>& incoming = graph.incoming(index);
   if (incoming.size() > static_cast<std::size_t>(kMaxIncomingLinks)) {
@@ -22,6 +27,7 @@ AgentNode::AgentNode(const Scenario& scenario, int index, Pacing pacing, bool jo
   for (const int l : incoming) {
     links_.emplace_back(scenario, l, bounds_.history_capacity(scenario.links[l]), joining);
     inputs_.push_back({VecX::Zero(scenario.trajectory.dim()), scenario.links[l].d * scenario.links[l].d, 0.0});
+    references_.push_back({VecRef(), 0.0});
   }
 }
 
@@ -35,14 +41,21 @@ int AgentNode::slot_of(int sender_id) const {
 StepStatus AgentNode::begin_step(long k, OutputSample& out) {
   const double t = k * scenario_.dt;
   step_ = k;
-  desired_ = scenario_.trajectory.at(t);
-  if (operator_) desired_ = operator_->desired(k, desired_, operator_receipt_);
+  const TrajectorySample nominal = scenario_.trajectory.at(t);
+  desired_ = nominal;
+  if (operator_) desired_ = operator_->desired(k, nominal, operator_receipt_);
+  if (relay_) desired_ = relay_->desired(nominal);
   const StepStatus status = core_.compute_output(desired_);
   out.sender = core_.id();
   out.step = k;
   out.send_time = t;
   out.r = core_.state().r;
   out.x = core_.state().x;
+  if (relay_) {
+    out.reference = relay_->shared();
+  } else if (scenario_.operator_spec.shares_reference()) {
+    out.reference = leader_reference(desired_.x - nominal.x, operator_->holding(), t);  // the leader
+  }
   out.hears_count = 0;
   if (!in_graph_) in_graph_ = (core_.state().x - desired_.x).norm() < scenario_.failure.rejoin_tracking_error;
   // Off its path a joining node hears nobody, so that nobody readmits it yet.
@@ -71,12 +84,14 @@ void AgentNode::finish_step(long k, bool last, StepTelemetry& out) {
   out.effective_delay.resize(n);
   out.link_weight.resize(n);
   for (int slot = 0; slot < n; ++slot) {
-    const LinkRead read = links_[slot].read(t, scenario_.dt, in_graph_, inputs_[slot].r);
+    const LinkRead read = links_[slot].read(t, scenario_.dt, in_graph_, inputs_[slot].r, references_[slot].reference);
     inputs_[slot].weight = read.weight;
+    references_[slot].weight = read.weight;
     out.effective_delay[slot] = read.effective_delay;
     out.link_weight[slot] = read.weight;
   }
   core_.compute_torque(scenario_.law, scenario_.ks, inputs_);
+  if (relay_) relay_->update(references_);
 
   const ControllerState& st = core_.state();
   out.agent = core_.id();

@@ -33,10 +33,12 @@ IncomingLink::IncomingLink(const Scenario& s, int link, std::size_t capacity, bo
       receiver_id_(s.agents[spec_.to].id),
       sends_back_(sends_back(s, spec_)),
       hears_us_(2 * capacity, true),
-      health_(s.failure, s.dt, joining) {
+      health_(s.failure, s.dt, joining),
+      value_{VecX::Zero(s.trajectory.dim()),
+             s.operator_spec.shares_reference() ? VecRef::Zero(s.trajectory.dim() + 2) : VecRef()} {
   if (spec_.buffer) {
-    buffered_.emplace(Buffered{netem::LinkModel(spec_.model), netem::Shim<VecX>(2 * capacity),
-                               netem::JitterBuffer<VecX>(*spec_.buffer, capacity)});
+    buffered_.emplace(Buffered{netem::LinkModel(spec_.model), netem::Shim<LinkValue>(2 * capacity),
+                               netem::JitterBuffer<LinkValue>(*spec_.buffer, capacity)});
   } else {
     history_.emplace(capacity);
   }
@@ -55,11 +57,13 @@ void IncomingLink::receive(const OutputSample& sample) {
     if (arrival.lost) return;
     ++result_.received;
     for (int copy = 0; copy < arrival.copies; ++copy) {
-      if (!buffered_->shim.hold(sample.step, sample.send_time, arrival.due, sample.r)) ++result_.late_dropped;
+      if (!buffered_->shim.hold(sample.step, sample.send_time, arrival.due, {sample.r, sample.reference})) {
+        ++result_.late_dropped;
+      }
     }
   } else {
     ++result_.received;
-    history_->push(sample.send_time, sample.r);
+    history_->push(sample.send_time, {sample.r, sample.reference});
   }
 }
 
@@ -73,11 +77,15 @@ long IncomingLink::needed_step(long k, double dt) const {
   return std::min(k, static_cast<long>(std::ceil(send_time / dt + 1e-9)));
 }
 
-LinkRead IncomingLink::read(double t, double dt, bool in_graph, VecX& r) {
+LinkRead IncomingLink::read(double t, double dt, bool in_graph, VecX& r, VecRef& reference) {
   double staleness = 0.0;
   // T(t) once per step: the delay operator reads at t - T(t), and r_j(0) stands in while t < T(t).
   const double delay = buffered_ ? 0.0 : spec_.delay().at(t);
-  const double effective = buffered_ ? read_buffered(t, r, staleness) : read_ideal(t, t - delay, dt, r, staleness);
+  const double effective =
+      buffered_ ? read_buffered(t, value_, staleness) : read_ideal(t, t - delay, dt, value_, staleness);
+  // What a read last wrote, as before a sample whose read failed (a gap) or before any sample.
+  r = value_.r;
+  reference = value_.reference;
   const double weight = health_.update(t, staleness, alive_ && in_graph, heard_);
   if (std::isnan(effective)) return {effective, 0.0};
   effective_.add(effective);
@@ -86,12 +94,12 @@ LinkRead IncomingLink::read(double t, double dt, bool in_graph, VecX& r) {
   return {effective, weight};
 }
 
-double IncomingLink::read_ideal(double t, double send_time, double dt, VecX& r, double& staleness) {
+double IncomingLink::read_ideal(double t, double send_time, double dt, LinkValue& value, double& staleness) {
   // Under the real-time clock nothing may have arrived yet: the link then contributes nothing.
   staleness = std::nan("");
   if (history_->empty()) return std::nan("");
   double stands_for = 0.0;
-  r = history_->at(send_time, policy_.deadline, &stands_for);  // r_j(0) before t = 0
+  value = history_->at(send_time, policy_.deadline, &stands_for);  // r_j(0) before t = 0
   // Under the real-time clock the wanted sample may not have arrived yet (or never will): the
   // newest one, or the one before a gap, stands in for it. Before t = 0 r_j(0) is the paper's
   // own convention; later, a stand-in from after the wanted time (a neighbour that rejoined, of
@@ -104,23 +112,23 @@ double IncomingLink::read_ideal(double t, double send_time, double dt, VecX& r, 
   return effective;
 }
 
-double IncomingLink::read_buffered(double t, VecX& r, double& staleness) {
+double IncomingLink::read_buffered(double t, LinkValue& value, double& staleness) {
   Buffered& link = *buffered_;
-  link.shim.release(t, [&](const netem::TimedSample<VecX>& s) {
+  link.shim.release(t, [&](const netem::TimedSample<LinkValue>& s) {
     delay_.add(t - s.send_time);  // release - send
     link.last_release_time = t;
     if (s.step < link.last_released_step) ++result_.reordered;
     link.last_released_step = std::max(link.last_released_step, s.step);
     heard_ = hears_us_at(link.last_released_step);
     switch (link.buffer.push(s.step, s.send_time, s.value, t)) {
-      case netem::JitterBuffer<VecX>::Push::kAccepted: break;
-      case netem::JitterBuffer<VecX>::Push::kDuplicate: ++result_.duplicates; break;
-      case netem::JitterBuffer<VecX>::Push::kLate: ++result_.late_dropped; break;
+      case netem::JitterBuffer<LinkValue>::Push::kAccepted: break;
+      case netem::JitterBuffer<LinkValue>::Push::kDuplicate: ++result_.duplicates; break;
+      case netem::JitterBuffer<LinkValue>::Push::kLate: ++result_.late_dropped; break;
     }
   });
   staleness = t - link.last_release_time;
   double effective = 0.0;
-  if (!link.buffer.read(t, r, effective)) {
+  if (!link.buffer.read(t, value, effective)) {
     ++result_.gaps;
     return std::nan("");
   }

@@ -44,9 +44,9 @@ const char* describe(SampleReject reason) {
     case SampleReject::kOversized: return "larger than the size cap, not parsed";
     case SampleReject::kMalformed: return "does not parse";
     case SampleReject::kSenderMismatch: return "the payload names another sender than the key";
-    case SampleReject::kWrongDimension: return "r or X is not of the task dimension, or hears lists more than 16 ids";
-    case SampleReject::kNonFinite: return "NaN or Inf in the send time, r or X";
-    case SampleReject::kOutOfBound: return "a component of r or X exceeds wire.max_abs_value";
+    case SampleReject::kWrongDimension: return "r or X is not of the task dimension (the reference of m + 2), or hears lists more than 16 ids";
+    case SampleReject::kNonFinite: return "NaN or Inf in the send time, r, X or the reference";
+    case SampleReject::kOutOfBound: return "a component of r, X or the reference exceeds wire.max_abs_value, or its h is outside [0, 1] or its tau after the send time";
     case SampleReject::kBadWallStamp: return "the wall stamp is not a positive CLOCK_REALTIME time";
     case SampleReject::kStepOutOfRange: return "step past the run's end or too far ahead of this agent";
     case SampleReject::kStaleStep: return "step not after the last accepted one";

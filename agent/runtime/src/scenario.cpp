@@ -687,7 +687,7 @@ void check_graph(const ConfigNode& root, const CommunicationGraph& graph) {
 /// The `operator` block (docs/operator.md): the leader, the link from the coordinator, the limits
 /// and filters, and an optional recorded trace to replay.
 OperatorSpec parse_operator(const ConfigNode& node, const std::map<int, int>& index_of_id, const Scenario& s) {
-  node.expect_keys({"agent", "mode", "link", "limits", "smoothing", "release", "trace", "script"});
+  node.expect_keys({"agent", "mode", "link", "limits", "smoothing", "release", "trace", "script", "followers"});
   OperatorSpec op;
   op.agent = agent_index(node["agent"], index_of_id);
   const int m = s.trajectory.dim();
@@ -735,12 +735,18 @@ OperatorSpec parse_operator(const ConfigNode& node, const std::map<int, int>& in
     }
   }
   // The filters are integrated at dt (semi-implicit Euler): a time constant of 2 dt or more.
-  const auto time_constant = [&](const char* key, double& value) {
-    if (auto v = node.find(key)) value = v->positive_number();
-    if (value < 2.0 * s.dt) (node.has(key) ? node[key] : node).fail(std::string(key) + ": expected a time constant >= 2 dt [s]");
+  const auto time_constant = [&](const ConfigNode& block, const char* key, double& value) {
+    if (auto v = block.find(key)) value = v->positive_number();
+    if (value < 2.0 * s.dt) (block.has(key) ? block[key] : block).fail(std::string(key) + ": expected a time constant >= 2 dt [s]");
   };
-  time_constant("smoothing", op.smoothing);
-  time_constant("release", op.release);
+  time_constant(node, "smoothing", op.smoothing);
+  time_constant(node, "release", op.release);
+  if (auto followers = node.find("followers")) {
+    followers->expect_keys({"share", "smoothing"});
+    FollowerSharing& f = op.followers;
+    if (auto share = followers->find("share")) f.share = share->boolean();
+    time_constant(*followers, "smoothing", f.smoothing);
+  }
   if (auto trace = node.find("trace")) {
     op.trace = (std::filesystem::path(s.file).parent_path() / trace->text()).string();
     try {

@@ -19,7 +19,7 @@ namespace tasksync::wire {
 
 /// Bytes an OutputBatch of task dimension m may take: the longest valid encoding of a full batch
 /// (max_batch_bytes of kMaxOutputBatch samples) plus 64 bytes for fields a later version may add.
-std::size_t output_size_cap(int task_dim);
+std::size_t output_size_cap(int task_dim, bool shares_reference);
 /// Bytes a RunControl may take (ids and reasons are short strings).
 inline constexpr std::size_t kControlSizeCap = 1024;
 
@@ -77,6 +77,7 @@ class OutputValidator {
   std::FILE* log_file_;
   std::size_t size_cap_;
   int task_dim_;
+  int reference_size_;  ///< m + 2 with operator.followers.share, else 0
   RejectCounts<SampleReject> unattributed_;
   RejectLog<SampleReject> log_;
   OutputBatch message_;  ///< reused: parsing does not allocate once warm

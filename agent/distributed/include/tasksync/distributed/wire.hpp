@@ -22,13 +22,15 @@ struct Codec {
 };
 
 /// The longest encoding of an AgentOutput of task dimension m: 41 + 16 m bytes (every varint at
-/// its longest, r and X packed).
-constexpr std::size_t max_output_bytes(int task_dim) {
-  return 41 + 16 * static_cast<std::size_t>(task_dim) + 2 + 5 * static_cast<std::size_t>(kMaxIncomingLinks);
+/// its longest, r and X packed), the heard list, and with a shared reference its m + 2 numbers
+/// (packed: tag, length, 8 (m + 2)).
+constexpr std::size_t max_output_bytes(int task_dim, bool shares_reference) {
+  return 41 + 16 * static_cast<std::size_t>(task_dim) + 2 + 5 * static_cast<std::size_t>(kMaxIncomingLinks) +
+         (shares_reference ? 2 + 8 * static_cast<std::size_t>(task_dim + 2) : 0);
 }
 /// The longest encoding of an OutputBatch of `samples` outputs: each with its tag and length.
-constexpr std::size_t max_batch_bytes(int task_dim, int samples) {
-  return static_cast<std::size_t>(samples) * (max_output_bytes(task_dim) + 3);
+constexpr std::size_t max_batch_bytes(int task_dim, bool shares_reference, int samples) {
+  return static_cast<std::size_t>(samples) * (max_output_bytes(task_dim, shares_reference) + 3);
 }
 
 /// Appends one output to the batch being built in `codec`.

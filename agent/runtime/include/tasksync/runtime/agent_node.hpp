@@ -10,6 +10,7 @@
 
 #include "tasksync/runtime/agent_core.hpp"
 #include "tasksync/runtime/incoming_link.hpp"
+#include "tasksync/runtime/reference_relay.hpp"
 #include "tasksync/runtime/step_bounds.hpp"
 
 namespace tasksync {
@@ -100,8 +101,10 @@ class AgentNode {
   AgentCore core_;
   std::vector<IncomingLink> links_;
   std::vector<NeighbourOutput> inputs_;  ///< per incoming link: what tau_i reads
+  std::vector<NeighbourReference> references_;  ///< per incoming link: the shared reference read
   TrajectorySample desired_;  ///< Xd at the step begun last
   std::optional<OperatorInput> operator_;  ///< the leader's operator input
+  std::optional<ReferenceRelay> relay_;  ///< a follower's share of it (operator.followers)
   OperatorReceipt operator_receipt_;
   bool in_graph_;             ///< false while a joining node is still off its path
   long step_ = -1;

@@ -25,6 +25,12 @@ namespace tasksync {
 /// Incoming links per agent.
 inline constexpr int kMaxIncomingLinks = 16;
 
+/// The leader's reference as one agent tells it (`operator.followers.share`, docs/operator.md):
+/// [o (m): the leader's offset from the nominal Xd [m]; h: 1 while the offset is anchored in the
+/// task frame (the operator holds the leader), 0 while it is relative to the nominal path; tau:
+/// the leader's time of it [s]]. Empty when the scenario does not share it.
+using VecRef = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskDim + 2, 1>;
+
 /// What an agent publishes every control step (the wire's AgentOutput).
 struct OutputSample {
   int sender = 0;          ///< agent id
@@ -32,11 +38,22 @@ struct OutputSample {
   double send_time = 0.0;  ///< t_k = k dt [s]
   VecX r;                  ///< r_i(t_k), eq. 7
   VecX x;                  ///< X_i(t_k) [m], for the metrics
+  VecRef reference;        ///< the shared reference (empty: not shared)
   /// Ids of the in-neighbours whose data reaches the sender fresh (LinkHealth::hears): a
   /// neighbour missing here drops its side of the edge too (docs/reliability.md).
   std::array<int, kMaxIncomingLinks> hears{};
   int hears_count = 0;
 };
+
+/// What a link's history, shim and jitter buffer hold of each sample: r_j and the sender's shared
+/// reference, delayed and interpolated alike (`a + (b - a) * w`, component by component).
+struct LinkValue {
+  VecX r;
+  VecRef reference;
+};
+inline LinkValue operator+(const LinkValue& a, const LinkValue& b) { return {a.r + b.r, a.reference + b.reference}; }
+inline LinkValue operator-(const LinkValue& a, const LinkValue& b) { return {a.r - b.r, a.reference - b.reference}; }
+inline LinkValue operator*(const LinkValue& a, double w) { return {a.r * w, a.reference * w}; }
 
 /// What one control step read from the link.
 struct LinkRead {
@@ -75,9 +92,10 @@ class IncomingLink {
   /// reads, or, through a jitter buffer, every sample that the link model may make due by t_k.
   long needed_step(long k, double dt) const;
 
-  /// The paper's delay operator at control time t: r_j(t - T(t)) into `r`, LinkHealth's step
-  /// (`in_graph` false keeps a joining receiver's edges out), and the statistics.
-  LinkRead read(double t, double dt, bool in_graph, VecX& r);
+  /// The paper's delay operator at control time t: r_j(t - T(t)) into `r` (and the sender's
+  /// reference of that time into `reference`), LinkHealth's step (`in_graph` false keeps a
+  /// joining receiver's edges out), and the statistics.
+  LinkRead read(double t, double dt, bool in_graph, VecX& r, VecRef& reference);
 
   const LinkHealth& health() const { return health_; }
   /// The account for summary.json; `sent` is left 0 for the caller who knows it.
@@ -86,18 +104,18 @@ class IncomingLink {
  private:
   /// Interpolation of the sender's history at `send_time` = t - T(t), holding across gaps
   /// longer than the failure deadline; returns T^ (NaN: nothing yet) and sets the data's staleness.
-  double read_ideal(double t, double send_time, double dt, VecX& r, double& staleness);
+  double read_ideal(double t, double send_time, double dt, LinkValue& value, double& staleness);
   /// Shim and jitter buffer; returns T^, or NaN on a gap, and sets the time since the last
   /// release (NaN: nothing released yet).
-  double read_buffered(double t, VecX& r, double& staleness);
+  double read_buffered(double t, LinkValue& value, double& staleness);
   /// Whether the sender's output of `step` lists this agent among those it hears.
   bool hears_us_at(long step) const { return hears_us_[static_cast<std::size_t>(step) % hears_us_.size()]; }
 
   /// The shim and the jitter buffer of an impaired or buffered link.
   struct Buffered {
     netem::LinkModel model;
-    netem::Shim<VecX> shim;
-    netem::JitterBuffer<VecX> buffer;
+    netem::Shim<LinkValue> shim;
+    netem::JitterBuffer<LinkValue> buffer;
     long last_released_step = -1;
     double last_release_time = std::nan("");  ///< control time of the newest release [s]
   };
@@ -109,7 +127,7 @@ class IncomingLink {
   int receiver_id_;
   /// This agent sends to the sender too: the sender's word on whom it hears applies.
   bool sends_back_;
-  std::optional<netem::SampleHistory<VecX>> history_;  ///< ideal links
+  std::optional<netem::SampleHistory<LinkValue>> history_;  ///< ideal links
   std::optional<Buffered> buffered_;                   ///< impaired or buffered links
   long newest_step_ = -1;
   double newest_send_time_ = -INFINITY;
@@ -123,6 +141,7 @@ class IncomingLink {
   netem::DelayStatistics effective_;  ///< T^ at every control step
   netem::DelayStatistics latency_;    ///< publish -> arrival
   LinkResult result_;                 ///< counts and rates kept as they happen
+  LinkValue value_;                   ///< what the last read gave
 };
 
 }  // namespace tasksync

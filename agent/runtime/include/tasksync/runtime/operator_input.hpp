@@ -36,6 +36,13 @@ struct ScriptedFrame {
   std::string frame;
 };
 
+/// `operator.followers`: the leader's reference shared through the graph, so that the followers
+/// follow the operator too (ReferenceRelay, docs/operator.md).
+struct FollowerSharing {
+  bool share = false;      ///< false: the followers track their nominal Xd (the paper's laws alone)
+  double smoothing = 0.1;  ///< time constant of the followers' reference filter [s]
+};
+
 struct OperatorSpec {
   int agent = -1;             ///< the leader's 0-based index in Scenario::agents; -1: no operator
   netem::LinkModelSpec link;  ///< coordinator -> leader: delay T(t) and impairments
@@ -49,7 +56,10 @@ struct OperatorSpec {
   /// A scripted operator: frames the coordinator feeds through its console at their times, in
   /// place of the live page (tests, recorded traces).
   std::vector<ScriptedFrame> script;
+  FollowerSharing followers;
   bool enabled() const { return agent >= 0; }
+  /// Every agent publishes a reference (OutputSample::reference), of size m + 2.
+  bool shares_reference() const { return enabled() && followers.share; }
 };
 
 /// What the leader did with the command it applied at one control step: a row of operator.csv.
@@ -106,6 +116,8 @@ class OperatorInput {
   TrajectorySample desired(long k, const TrajectorySample& nominal, OperatorReceipt& receipt);
   const OperatorCounts& counts() const { return counts_; }
   bool replaying() const { return replaying_; }
+  /// The operator holds the leader: Xd is anchored in the task frame, not relative to the nominal.
+  bool holding() const { return active_; }
 
  private:
   struct Pending {

@@ -18,9 +18,9 @@ enum class SampleReject {
   kOversized,       ///< more bytes than the size cap: not parsed
   kMalformed,       ///< does not parse as AgentOutput
   kSenderMismatch,  ///< the payload names another sender than the envelope key
-  kWrongDimension,  ///< r or X does not have the task dimension m
-  kNonFinite,       ///< NaN or Inf in the send time, r or X
-  kOutOfBound,      ///< a component of r or X beyond wire.max_abs_value
+  kWrongDimension,  ///< r or X does not have the task dimension m, or the reference m + 2 (docs/operator.md)
+  kNonFinite,       ///< NaN or Inf in the send time, r, X or the reference
+  kOutOfBound,      ///< a component of r, X or the reference's o beyond wire.max_abs_value; its h outside [0, 1] or tau after the send time
   kBadWallStamp,    ///< wall_send_ns is not a positive CLOCK_REALTIME stamp
   kStepOutOfRange,  ///< step past the run's end, or further ahead than a neighbour can lead
   kStaleStep,       ///< step not after the link's last accepted one (replay, duplicate, reorder)
