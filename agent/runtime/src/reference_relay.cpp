@@ -13,7 +13,7 @@ ReferenceRelay::ReferenceRelay(const FollowerSharing& spec, const SinusoidTrajec
       trajectory_(trajectory),
       dt_(dt),
       m_(trajectory.dim()),
-      newest_(leader_reference(VecX::Zero(m_), false, -INFINITY)),
+      newest_(leader_reference(VecX::Zero(m_), false, 0.0)),
       filtered_(VecRef::Zero(m_ + 1)),
       rate_(VecRef::Zero(m_ + 1)) {}
 

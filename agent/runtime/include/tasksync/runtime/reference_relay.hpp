@@ -31,7 +31,7 @@ VecRef leader_reference(const VecX& offset, bool holding, double t);
 class ReferenceRelay {
  public:
   /// The spec and the trajectory must outlive the relay. Starts at the leader's reference of
-  /// before t = 0: o = 0, h = 0 (the nominal Xd).
+  /// t = 0: o = 0, h = 0 (the nominal Xd), tau = 0 (finite: it crosses the wire).
   ReferenceRelay(const FollowerSharing& spec, const SinusoidTrajectory& trajectory, double dt);
 
   /// Xd_i, Xd_i', Xd_i'' at t from the nominal sample there: the filter's state, then the filter
