@@ -248,8 +248,11 @@ TEST(OperatorScenario, ForceKeysAreValidated) {
   EXPECT_EQ(s.operator_spec.mode, OperatorMode::kForce);
   EXPECT_EQ(s.operator_spec.force.stiffness, 50.0);
   // Defaults: a force block may leave any key out.
-  const Scenario defaults = load_scenario(test::scenario_path("operator-target.yaml"), {"operator.mode=force"});
+  const std::string target = test::scenario_path("operator-target.yaml");
+  const Scenario defaults = load_scenario(target, {"operator.mode=force", "operator.followers.share=false"});
   EXPECT_EQ(defaults.operator_spec.force.max, OperatorForce{}.max);
+  // A force-mode leader keeps its nominal Xd: there is no operator reference for the followers.
+  EXPECT_NE(load_verdict(target, "operator.mode=force").find("operator.followers.share"), std::string::npos);
 }
 
 // Force mode: Xd stays nominal; the pointer p starts at Xd and moves to the held target at
