@@ -22,8 +22,10 @@ trajectory:
 controller:
   Lambda: 10.0
   KJ: 2.0
-  # CHOICE: 0.001 on every standard parameter (m and m c also enter M(q): see urdf-table1-delay25)
-  gamma_inv: {inertial: 0.001, gravity: 0.001}
+  # CHOICE: 0.001 on the inertial parameters (see urdf-table1-delay25), 0.01 on the gravity
+  # ones: with 0.001 the 0.8 Theta gravity error stayed uncompensated over 20 s (campaign
+  # deploy/campaigns/urdf-fleet-settle.yaml, docs/robots.md).
+  gamma_inv: {inertial: 0.001, gravity: 0.01}
   theta_hat0_scale: 0.8
 
 sync:
@@ -37,23 +39,24 @@ agents:
     q0: [0.0, -0.8, 2.2, 0.0, 0.5, 0.0]
     subtask: {type: manipulability, gain: 1.0}
     # CHOICE: K_t per joint inside the zero-order-hold limit dt K_t / M_jj < 2 (FACTS.md): the
-    # wrist's M_jj are ~1e-4 kg m^2 without the motors' rotor inertia.
-    controller: {Kt: [5.0, 5.0, 2.0, 0.02, 0.02, 0.02]}
+    # wrist's M_jj are ~1e-4 kg m^2 without the motors' rotor inertia. 25 on the heavy joints
+    # (5 left a static gravity error r ~ dg / K_t; 50 with the Panda's 50 diverged, see the campaign).
+    controller: {Kt: [25.0, 25.0, 10.0, 0.02, 0.02, 0.02]}
   - id: 2
     plant: {type: urdf, file: ../robots/panda.urdf, root: base, tip: tool, task: position}
     q0: [0.0, 0.1, 0.0, -2.0, 0.0, 2.1, 0.8]
     subtask: {type: manipulability, gain: 1.0}
-    controller: {Kt: [5.0, 5.0, 5.0, 5.0, 1.0, 1.0, 0.5]}
+    controller: {Kt: [25.0, 25.0, 25.0, 25.0, 1.0, 1.0, 0.5]}
   - id: 3
     plant: {type: urdf, file: ../robots/puma560.urdf, root: base, tip: tool, task: position}
     q0: [0.3, -0.6, 2.4, 0.3, 0.4, 0.2]
     subtask: {type: manipulability, gain: 1.0}
-    controller: {Kt: [5.0, 5.0, 2.0, 0.02, 0.02, 0.02]}
+    controller: {Kt: [25.0, 25.0, 10.0, 0.02, 0.02, 0.02]}
   - id: 4
     plant: {type: urdf, file: ../robots/panda.urdf, root: base, tip: tool, task: position}
     q0: [0.4, 0.2, 0.1, -2.1, 0.2, 2.3, 0.5]
     subtask: {type: manipulability, gain: 1.0}
-    controller: {Kt: [5.0, 5.0, 5.0, 5.0, 1.0, 1.0, 0.5]}
+    controller: {Kt: [25.0, 25.0, 25.0, 25.0, 1.0, 1.0, 0.5]}
 
 links:
   - {between: [1, 2], delay: {offset: 0.6, terms: [{amplitude: 0.5, omega: 0.5}]}}
