@@ -50,6 +50,7 @@ tasksync_test(runtime_tests
   runtime/provenance_test.cpp
   runtime/simulator_test.cpp
   runtime/paper_claims_test.cpp
+  runtime/urdf_fleet_test.cpp
   runtime/omni_experiment_test.cpp)
 add_dependencies(runtime_tests tasksync)
 # agent/cli: the tasksync binary as a user runs it.
