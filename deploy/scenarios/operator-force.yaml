@@ -11,3 +11,6 @@ operator:
   # K_t Lambda (J J^T)^-1 + K_J: 20-60 N/m on this path), so a held pointer moves it about half-way;
   # damping on the relative rate (a virtual coupling); |F| at most 20 N.
   force: {stiffness: 50.0, damping: 10.0, max: 20.0}
+  # The leader keeps its nominal Xd, so there is no operator reference to relay to the followers
+  # (operator-target shares it; force mode refuses that).
+  followers: {share: false}

@@ -186,7 +186,9 @@ if (dragTarget) {
     console.log(`live_view_test: leader ${leader} within ${mean.toFixed(4)} m (mean over ${near.length} rows) of the target in the second before the release`);
     if (near.length < 10 || !(mean < 0.05)) fail(`the leader did not follow the drag: mean distance ${mean} m over ${near.length} rows`);
     // The followers, who know the operator only through the graph (operator.followers.share):
-    // each arm with the leader's over that second.
+    // each arm with the leader's over that second. 10 cm: in sim an arm's own tracking error
+    // there is up to ~4.6 cm (agent 4), and without the shared reference they stay ~0.5 m away
+    // (docs/operator.md).
     const leaderAt = new Map(leaderRows.map(r => [r[at("t")], applied.map((_, k) => r[at(`x${k}`)])]));
     const followers = new Map();
     for (const r of lastSecond.filter(r => r[at("agent")] !== leader && leaderAt.has(r[at("t")]))) {
@@ -195,7 +197,7 @@ if (dragTarget) {
     if (followers.size === 0) fail("no follower rows in the second before the release");
     for (const [id, d] of followers) {
       console.log(`live_view_test: follower ${id} within ${meanOf(d).toFixed(4)} m (mean over ${d.length} rows) of the leader in that second`);
-      if (d.length < 10 || !(meanOf(d) < 0.05)) fail(`follower ${id} did not synchronize to the drag: mean distance ${meanOf(d)} m`);
+      if (d.length < 10 || !(meanOf(d) < 0.1)) fail(`follower ${id} did not synchronize to the drag: mean distance ${meanOf(d)} m`);
     }
   }
 }
