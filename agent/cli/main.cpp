@@ -364,6 +364,12 @@ int main(int argc, char** argv) {
                   "serve the coordinator's /status and /metrics on 127.0.0.1 at this port (0: any free port)");
   run->add_option("--agent-wrapper", launch_options.agent_wrapper,
                   "command prefix for each agent process, e.g. 'taskset -c 1'");
+  std::string agent_priority = "idle";
+  run->add_option("--agent-priority", agent_priority,
+                  "idle (default): under the virtual clock the agents take only CPU time nothing else wants "
+                  "(SCHED_IDLE), so the coordinator and a live page stay responsive; normal: as any process. "
+                  "Real-time agents run SCHED_FIFO either way")
+      ->check(CLI::IsMember({"idle", "normal"}));
   int agent_id = 0;
   CLI::App* agent = app.add_subcommand("agent", "one agent process (for LAN and containers)");
   distributed(agent);
@@ -424,6 +430,7 @@ int main(int argc, char** argv) {
                                           tasksync::load_scenario(process.scenario_file, process.overrides).agents.size());
     if (*run) {
       launch_options.process = process;
+      launch_options.idle_agents = agent_priority == "idle";
       launch_options.out_dir = out;
       return launch(launch_options);
     }

@@ -107,7 +107,7 @@ class CoordinatorTest : public ::testing::Test {
   /// Runs the coordinator over `net`; returns its exit status and fills `stderr_text`.
   int run(transport::Transport& net, std::string& stderr_text) {
     RunRecorder recorder(s_, out_.path());
-    Coordinator coordinator(s_, options_, net, recorder, [] { return false; }, false);
+    Coordinator coordinator(s_, options_, net, recorder, [](std::chrono::milliseconds) { return false; }, false);
     ::testing::internal::CaptureStderr();
     const int status = coordinator.run(Coordinator::SteadyClock::now());
     stderr_text = ::testing::internal::GetCapturedStderr();

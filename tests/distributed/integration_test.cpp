@@ -361,7 +361,9 @@ TEST(Distributed, LiveViewServesStatusAndMetrics) {
             std::string::npos) << metrics;
   for (size_t at = metrics.find("# TYPE "); at != std::string::npos; at = metrics.find("# TYPE ", at + 1)) {
     const std::string line = metrics.substr(at, metrics.find('\n', at) - at);
-    if (line.ends_with(" counter")) EXPECT_NE(line.find("_total counter"), std::string::npos) << line;
+    if (line.ends_with(" counter")) {
+      EXPECT_NE(line.find("_total counter"), std::string::npos) << line;
+    }
   }
   const size_t body = status.find("\r\n\r\n");
   ASSERT_NE(body, std::string::npos) << status;
@@ -422,7 +424,9 @@ TEST(Distributed, PsListsTheGroupAndEchoPrintsAnAgentsOutputs) {
     EXPECT_EQ(samples[i]["agent"], 2);
     EXPECT_EQ(samples[i]["run_id"], id);
     ASSERT_EQ(samples[i]["r"].size(), 2u);
-    if (i > 0) EXPECT_GT(samples[i]["step"].get<long>(), samples[i - 1]["step"].get<long>());
+    if (i > 0) {
+      EXPECT_GT(samples[i]["step"].get<long>(), samples[i - 1]["step"].get<long>());
+    }
   }
   int raw = 0;
   ASSERT_EQ(waitpid(pid, &raw, 0), pid);
@@ -518,6 +522,30 @@ TEST(Distributed, TerminatedLauncherLeavesNoGrandchildRunning) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   EXPECT_EQ(processes_mentioning(id), 0);
+}
+
+// Under the virtual clock the launcher starts the agents SCHED_IDLE (docs/live-view.md), which
+// their exec keeps: a wrapper records the policy it was started with, then becomes the agent.
+// `--agent-priority normal` leaves them SCHED_OTHER.
+TEST(Distributed, VirtualClockAgentsRunIdleUnlessToldOtherwise) {
+  for (const std::string priority : {"idle", "normal"}) {
+    const test::TempDir dir;
+    const std::string wrapper =
+        dir.write("wrapper.sh", "#!/bin/sh\nchrt -p $$ > \"$(dirname \"$0\")/policy.$$\"\nexec \"$@\"\n");
+    std::filesystem::permissions(wrapper, std::filesystem::perms::owner_all);
+    const auto run = run_tasksync("run " + scenario_path("paper-sim-delay25.yaml") + " --set duration=0.5 --run-id " +
+                                  run_id("priority" + priority) + " --agent-wrapper " + wrapper +
+                                  " --agent-priority " + priority + " --out " + (dir.path() / "out").string());
+    ASSERT_EQ(run.status, 0) << run.output;
+    int agents = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+      if (entry.path().filename().string().rfind("policy.", 0) != 0) continue;
+      ++agents;
+      EXPECT_NE(read_file(entry.path()).find(priority == "idle" ? "SCHED_IDLE" : "SCHED_OTHER"), std::string::npos)
+          << priority << ": " << read_file(entry.path());
+    }
+    EXPECT_EQ(agents, 4) << priority;
+  }
 }
 
 TEST(Distributed, AgentThatFailsToStartIsNamed) {

@@ -24,6 +24,12 @@ constexpr std::array<bool, transport::kChannelCount> kCoordinatorWrites{false, f
 constexpr std::array<bool, transport::kChannelCount> kCoordinatorReads{false, true, false, true};
 /// Lead of the real-time start over the START message, for it to reach every agent [ns].
 constexpr std::int64_t kRealtimeStartLeadNs = 500'000'000;
+/// The shortest pass of the collect loop, its rest spent serving the process's events. Every
+/// telemetry batch that arrives wakes the loop: at N = 128 that was thousands of passes a second,
+/// most of a core in epoll and wake-ups, taken from the agents and from a live page on the same
+/// host (docs/live-view.md). The live view's frames (50/s at most) and the operator's commands,
+/// served at once within the rest, lose nothing by it.
+constexpr std::chrono::milliseconds kCollectPass{5};
 
 }  // namespace
 
@@ -197,8 +203,10 @@ void Coordinator::collect() {
       if (realtime_ && !(lost = steps.silent_unfinished(SteadyClock::now(), kAgentLostAfter)).empty()) break;
     }
     net_.wait(std::chrono::milliseconds(50));
+    const auto pass = SteadyClock::now();
     net_.take(Channel::kTelemetry, telemetry_);
-    poll();
+    poll(std::max(std::chrono::milliseconds(0),
+                  std::chrono::ceil<std::chrono::milliseconds>(pass + kCollectPass - SteadyClock::now())));
     feed_operator_script();
     if (!telemetry_.failure().empty()) failure_ = telemetry_.failure();
     if (realtime_) steps.record_without_silent(SteadyClock::now(), kAgentLostAfter);
@@ -289,8 +297,13 @@ int run_coordinator(const ProcessOptions& options, const std::filesystem::path& 
   RunRecorder recorder(scenario, out_dir);
   Coordinator coordinator(
       scenario, options, net, recorder,
-      [&] {
-        io.poll();
+      [&](std::chrono::milliseconds within) {
+        if (within.count() > 0) {
+          io.run_for(within);
+        } else {
+          io.poll();
+        }
+        io.restart();  // run_for and poll stop the context when they run out of work
         return interrupted;
       },
       isatty(STDERR_FILENO) != 0,

@@ -1,6 +1,7 @@
 #include "tasksync/distributed/launcher.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -46,8 +47,9 @@ std::string self_path() {
 /// (PR_SET_PDEATHSIG, kept across exec), so a SIGKILLed launcher leaves nothing running. The
 /// child joins process group `group` (0: a new one, led by it), which the launcher signals as a
 /// whole: so what a child starts (a wrapper's own children) is signalled too, and a terminal's
-/// Ctrl-C reaches the launcher alone, which passes it on once.
-pid_t spawn(const std::vector<std::string>& argv, pid_t group) {
+/// Ctrl-C reaches the launcher alone, which passes it on once. `idle`: the child runs
+/// SCHED_IDLE, which its exec and every thread it starts keep.
+pid_t spawn(const std::vector<std::string>& argv, pid_t group, bool idle = false) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -60,6 +62,8 @@ pid_t spawn(const std::vector<std::string>& argv, pid_t group) {
     // Only async-signal-safe calls until exec. A launcher gone before the prctl took effect would
     // never send the signal: then leave at once.
     if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent || setpgid(0, group) != 0) _exit(127);
+    const sched_param no_priority{};
+    if (idle && sched_setscheduler(0, SCHED_IDLE, &no_priority) != 0) _exit(127);  // a lower class is always granted
     execvp(args[0], args.data());
     const int error = errno;
     (void)!write(exec_error[1], &error, sizeof error);
@@ -163,6 +167,7 @@ int run_launcher(const LaunchOptions& o) {
   sigaction(SIGTERM, &action, nullptr);
 
   std::vector<Child> children;
+  const bool idle_agents = o.idle_agents && o.process.clock == Clock::kVirtual;
   std::vector<std::string> wrapper;
   std::istringstream words(o.agent_wrapper);
   for (std::string w; words >> w;) wrapper.push_back(w);
@@ -177,7 +182,7 @@ int run_launcher(const LaunchOptions& o) {
       args.insert(args.end(), {self, "agent"});
       for (const std::string& a : common_args(o.process)) args.push_back(a);
       args.insert(args.end(), {"--id", std::to_string(agent.id)});
-      children.push_back({"agent " + std::to_string(agent.id), spawn(args, children.front().pid)});
+      children.push_back({"agent " + std::to_string(agent.id), spawn(args, children.front().pid, idle_agents)});
     }
   } catch (const std::exception& e) {
     log::error(e.what());

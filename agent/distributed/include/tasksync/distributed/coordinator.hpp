@@ -47,8 +47,9 @@ class ReadySink final : public transport::Sink {
 class Coordinator {
  public:
   using SteadyClock = std::chrono::steady_clock;
-  /// Runs the process's pending events (signals, the status server); true once interrupted.
-  using Poll = std::function<bool()>;
+  /// Runs the process's pending events (signals, the status server), and those that come within
+  /// the time given (zero: only the pending ones); true once interrupted.
+  using Poll = std::function<bool(std::chrono::milliseconds)>;
 
   /// Everything passed must outlive the coordinator. `progress`: a progress line on stderr.
   /// `announce`: each phase change (Announcement::state: running, done), for `tasksync ps`.
@@ -84,7 +85,9 @@ class Coordinator {
   void stop();
   int summarize(SteadyClock::time_point wall_start);
   void publish_control(wire::RunControl::Kind kind, std::int64_t start_wall_ns, const std::string& reason);
-  void poll() { interrupted_ = poll_() || interrupted_; }
+  void poll(std::chrono::milliseconds within = std::chrono::milliseconds(0)) {
+    interrupted_ = poll_(within) || interrupted_;
+  }
   /// Scenario time now as this coordinator knows it [s]: the wall clock since START in real time,
   /// the newest step recorded under the virtual clock.
   double scenario_time() const;

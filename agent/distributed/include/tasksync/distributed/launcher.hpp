@@ -13,6 +13,11 @@ struct LaunchOptions {
   std::filesystem::path out_dir;
   /// Command prefix for every agent (e.g. "taskset -c 1", "valgrind"), split on spaces.
   std::string agent_wrapper;
+  /// Under the virtual clock the agents run SCHED_IDLE: their numbers do not depend on when they
+  /// run, so they take only the CPU time nothing else on this host wants, and the coordinator, its
+  /// live view and the browser showing it stay responsive (docs/live-view.md). False: the agents
+  /// are scheduled as any process. Real-time agents run SCHED_FIFO either way.
+  bool idle_agents = true;
 };
 
 /// @return exit status: 0 when the coordinator and every agent succeeded, else 1.
