@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <sstream>
 
 #include "run_helpers.hpp"
 #include "tasksync/runtime/config_node.hpp"
+#include "tasksync/runtime/plant_spec.hpp"
 
 namespace tasksync {
 namespace {
@@ -194,6 +196,23 @@ TEST(Scenario, RejectsOmniStatesAndPathsOutsideTheWorkspace) {
                       {"controller.gamma_inv", "expected 8 numbers"});
 }
 
+
+// dt K_t / M_jj(q0) >= 2 on a joint makes its damping unstable under the zero-order hold: the
+// PUMA's last joint (M_66 = 4e-5 kg m^2) with K_t = 5 gives 125 at dt = 1 ms. Just below the
+// limit loads.
+TEST(Scenario, GainBeyondTheHoldLimitNamesTheJoint) {
+  const std::string file = scenario_path("urdf-fleet-delay25.yaml");
+  expect_config_error(file, {"agents.0.controller.Kt=[25, 25, 10, 0.02, 0.02, 5]"},
+                      {file, "agents[0].controller.Kt", "joint 6: dt K_t / M_jj(q0) = 125", "expected K_t < 2 M_jj(q0) / dt = 0.08"});
+  const Scenario s = load_scenario(file);
+  const double limit = 2.0 * make_model(s.agents[0].plant)->mass_matrix(s.agents[0].q0)(5, 5) / s.dt;
+  std::ostringstream kt;
+  kt << "agents.0.controller.Kt=[25, 25, 10, 0.02, 0.02, " << 0.999 * limit << "]";
+  EXPECT_NO_THROW(load_scenario(file, {kt.str()}));
+  kt.str("");
+  kt << "agents.0.controller.Kt=[25, 25, 10, 0.02, 0.02, " << 1.001 * limit << "]";
+  expect_config_error(file, {kt.str()}, {"joint 6", ">= 2"});
+}
 
 TEST(Scenario, UrdfPlanarLumpedStartsFromThePaperTheta) {
   // Theta_hat(0) = 0.8 P Theta_std from the URDFs equals paper-sim's 0.8 Theta_lumped from Table I.

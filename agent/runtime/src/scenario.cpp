@@ -257,7 +257,26 @@ void parse_initial_state(const ConfigNode& node, const ArmModel& model, AgentSpe
   }
 }
 
-AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& shared_controller) {
+/// The joint loop's damping -K_t s, with u held over the control step dt, is stable per joint
+/// only while dt K_t / M_jj < 2 (the explicit-discretization limit; FACTS.md, docs/robots.md).
+/// Checked at q0: a joint beyond it there diverges within steps, as a light wrist does with the
+/// Table I gains. Along the run M(q) changes; UrdfFleet tests the shipped fleet's margin over it.
+void check_hold_margin(const ConfigNode& kt, const ArmModel& model, const AgentSpec& agent, double dt) {
+  const MatQQ m = model.mass_matrix(agent.q0);
+  for (int j = 0; j < model.dof(); ++j) {
+    const double ratio = dt * agent.gains.kt[j] / m(j, j);
+    if (!(ratio < 2.0)) {
+      std::ostringstream why;
+      why << "joint " << j + 1 << ": dt K_t / M_jj(q0) = " << ratio << " >= 2 (dt = " << dt << " s, K_t = "
+          << agent.gains.kt[j] << ", M_jj(q0) = " << m(j, j)
+          << "): held over a control step, the joint's damping -K_t s is unstable; expected K_t < 2 M_jj(q0) / dt = "
+          << 2.0 * m(j, j) / dt << " there";
+      kt.fail(why.str());
+    }
+  }
+}
+
+AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& shared_controller, double dt) {
   node.expect_keys({"id", "plant", "q0", "qdot0", "subtask", "controller"});
   AgentSpec agent;
   agent.id = node["id"].integer();
@@ -276,6 +295,7 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
   const ControllerBlocks blocks{node.find("controller"), shared_controller};
   if (blocks.own) expect_controller_keys(*blocks.own);
   agent.gains = parse_gains(node, blocks, *model, *regressor);
+  check_hold_margin(required_controller_key(node, blocks, "Kt"), *model, agent, dt);
   agent.theta_hat0 = parse_theta_hat0(node, blocks, true_parameters(agent.plant), regressor->parameter_count());
 
   agent.gains.subtask = node.has("subtask") ? parse_subtask(node["subtask"], n) : Subtask{};
@@ -592,7 +612,7 @@ std::map<int, int> parse_agents(const ConfigNode& root, const std::vector<Config
   check_one_task_space(agents);
   std::map<int, int> index_of_id;
   for (const ConfigNode& a : agents) {
-    s.agents.push_back(parse_agent(a, controller_defaults));
+    s.agents.push_back(parse_agent(a, controller_defaults, s.dt));
     if (!index_of_id.emplace(s.agents.back().id, static_cast<int>(s.agents.size()) - 1).second) {
       a["id"].fail("agent id " + std::to_string(s.agents.back().id) + " is used twice");
     }
