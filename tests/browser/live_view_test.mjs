@@ -5,11 +5,13 @@
 // --measure it also reports the page's update rate (no timing assertions: docs/live-view.md).
 // With --drag X,Y (a scenario with an operator) it drags the leader's ring to (X, Y) with the
 // mouse, holds it, lets go, and checks from operator.csv and timeseries.csv that the leader
-// received the target and went there, and that every follower went there with it.
+// received the target and went there, and that every follower went there with it; in force
+// mode, that the pointer's spring pulled the leader off its Xd toward the pointer.
 //
 // node live_view_test.mjs --tasksync BIN --scenario FILE --out DIR [--set key=value]...
 //                         [--clock realtime|virtual] [--timeout SECONDS]
 //                         [--screenshot FILE] [--measure SECONDS] [--drag X,Y]
+// (with --drag, a second screenshot FILE-held.png 3 s into the hold)
 import { execFileSync, spawn } from "node:child_process";
 import { readFileSync } from "node:fs";
 import { fileURLToPath, pathToFileURL } from "node:url";
@@ -24,9 +26,9 @@ for (const required of ["tasksync", "scenario", "out"]) {
   if (!args[required]) { console.error(`live_view_test: --${required} is required`); process.exit(2); }
 }
 
-/// The operator's leader, as the run's scene.json names it.
-function leaderOfRun() {
-  return JSON.parse(readFileSync(`${args.out}/scene.json`, "utf8")).operator.agent;
+/// The operator of the run, as its scene.json names it: {agent, mode, ...}.
+function operatorOfRun() {
+  return JSON.parse(readFileSync(`${args.out}/scene.json`, "utf8")).operator;
 }
 
 function fail(message) {
@@ -140,7 +142,9 @@ if (args.drag) {
   // Where the page put the ring: the grab point (the leader's tip when the button went down,
   // which moved since `from` was read) plus the mouse's travel.
   const dragged = await page.evaluate(() => operator.target.slice());
-  await page.waitForTimeout(4000);
+  await page.waitForTimeout(3000);
+  if (args.screenshot) await page.screenshot({ path: args.screenshot.replace(/\.png$/, "") + "-held.png" });
+  await page.waitForTimeout(1000);
   await page.mouse.up();
   console.log(`live_view_test: dragged the leader's ring from screen (${from.map(Math.round)}) to (${to.map(Math.round)}): ` +
     `target (${dragged.map(c => c.toFixed(3))}) for (${dragTarget})`);
@@ -175,29 +179,44 @@ if (dragTarget) {
     const series = readFileSync(`${args.out}/timeseries.csv`, "utf8").trim().split("\n");
     const names = series.shift().split(",");
     const at = name => names.indexOf(name);
-    const leader = leaderOfRun();
+    const { agent: leader, mode } = operatorOfRun();
     const release = releasedAt[col("t")];
     const lastSecond = series.map(r => r.split(",").map(Number)).filter(r => r[at("t")] > release - 1.0 && r[at("t")] <= release);
     const meanOf = values => values.reduce((a, b) => a + b, 0) / Math.max(values.length, 1);
     const distance = (r, point) => Math.hypot(...applied.map((_, k) => r[at(`x${k}`)] - point[k]));
     const leaderRows = lastSecond.filter(r => r[at("agent")] === leader);
-    const near = leaderRows.map(r => distance(r, applied));
-    const mean = meanOf(near);
-    console.log(`live_view_test: leader ${leader} within ${mean.toFixed(4)} m (mean over ${near.length} rows) of the target in the second before the release`);
-    if (near.length < 10 || !(mean < 0.05)) fail(`the leader did not follow the drag: mean distance ${mean} m over ${near.length} rows`);
-    // The followers, who know the operator only through the graph (operator.followers.share):
-    // each arm with the leader's over that second. 10 cm: in sim an arm's own tracking error
-    // there is up to ~4.6 cm (agent 4), and without the shared reference they stay ~0.5 m away
-    // (docs/operator.md).
-    const leaderAt = new Map(leaderRows.map(r => [r[at("t")], applied.map((_, k) => r[at(`x${k}`)])]));
-    const followers = new Map();
-    for (const r of lastSecond.filter(r => r[at("agent")] !== leader && leaderAt.has(r[at("t")]))) {
-      followers.set(r[at("agent")], [...(followers.get(r[at("agent")]) ?? []), distance(r, leaderAt.get(r[at("t")]))]);
-    }
-    if (followers.size === 0) fail("no follower rows in the second before the release");
-    for (const [id, d] of followers) {
-      console.log(`live_view_test: follower ${id} within ${meanOf(d).toFixed(4)} m (mean over ${d.length} rows) of the leader in that second`);
-      if (d.length < 10 || !(meanOf(d) < 0.1)) fail(`follower ${id} did not synchronize to the drag: mean distance ${meanOf(d)} m`);
+    if (mode === "force") {
+      // Force mode: Xd stays nominal and the spring pulls X toward the pointer p, against the
+      // controller and the neighbours. The leader's displacement from its Xd along the direction
+      // to p over the second before the release: seen 0.069 m with p = (0.95, 1.25), against
+      // -0.008 to 0.009 m in the seconds without a pull of the same run (docs/operator.md).
+      const pull = leaderRows.map(r => {
+        const off = applied.map((_, k) => r[at(`x${k}`)] - r[at(`xd${k}`)]);
+        const toward = applied.map((c, k) => c - r[at(`xd${k}`)]);
+        const length = Math.hypot(...toward);
+        return off.reduce((sum, o, k) => sum + o * toward[k] / length, 0);
+      });
+      console.log(`live_view_test: force mode: leader ${leader} pulled ${meanOf(pull).toFixed(4)} m from its Xd toward the pointer (mean over ${pull.length} rows) in the second before the release`);
+      if (pull.length < 10 || !(meanOf(pull) > 0.03)) fail(`the pointer's spring did not pull the leader: ${meanOf(pull)} m toward it`);
+    } else {
+      const near = leaderRows.map(r => distance(r, applied));
+      const mean = meanOf(near);
+      console.log(`live_view_test: leader ${leader} within ${mean.toFixed(4)} m (mean over ${near.length} rows) of the target in the second before the release`);
+      if (near.length < 10 || !(mean < 0.05)) fail(`the leader did not follow the drag: mean distance ${mean} m over ${near.length} rows`);
+      // The followers, who know the operator only through the graph (operator.followers.share):
+      // each arm with the leader's over that second. 10 cm: in sim an arm's own tracking error
+      // there is up to ~4.6 cm (agent 4), and without the shared reference they stay ~0.5 m away
+      // (docs/operator.md).
+      const leaderAt = new Map(leaderRows.map(r => [r[at("t")], applied.map((_, k) => r[at(`x${k}`)])]));
+      const followers = new Map();
+      for (const r of lastSecond.filter(r => r[at("agent")] !== leader && leaderAt.has(r[at("t")]))) {
+        followers.set(r[at("agent")], [...(followers.get(r[at("agent")]) ?? []), distance(r, leaderAt.get(r[at("t")]))]);
+      }
+      if (followers.size === 0) fail("no follower rows in the second before the release");
+      for (const [id, d] of followers) {
+        console.log(`live_view_test: follower ${id} within ${meanOf(d).toFixed(4)} m (mean over ${d.length} rows) of the leader in that second`);
+        if (d.length < 10 || !(meanOf(d) < 0.1)) fail(`follower ${id} did not synchronize to the drag: mean distance ${meanOf(d)} m`);
+      }
     }
   }
 }

@@ -3,7 +3,7 @@
 # Installs Debian's chromium (as root, when missing) and playwright-core from the committed
 # lockfile (npm ci: playwright-core downloads no browser), then runs live_view_test.mjs against a
 # real-time run of paper-sim-delay25 and keeps its screenshot in WORK_DIR; then drags the
-# operator's leader in a real-time run of operator-target.
+# operator's leader in a real-time run of operator-target, and pulls it in one of operator-force.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -31,3 +31,9 @@ rm -rf "$work/operator"
 node "$here/live_view_test.mjs" --tasksync "$tasksync" \
   --scenario "$root/deploy/scenarios/operator-target.yaml" --set duration=12 \
   --out "$work/operator" --drag 1.5,0.8 --screenshot "$work/operator.png"
+# Force mode: the pointer held at (0.95, 1.25) m, which the leader's Xd is 0.3 m and more from
+# over the second before the release that the check reads, so the spring pulls.
+rm -rf "$work/operator-force"
+node "$here/live_view_test.mjs" --tasksync "$tasksync" \
+  --scenario "$root/deploy/scenarios/operator-force.yaml" --set duration=12 \
+  --out "$work/operator-force" --drag 0.95,1.25 --screenshot "$work/operator-force.png"
