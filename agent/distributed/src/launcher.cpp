@@ -63,7 +63,8 @@ pid_t spawn(const std::vector<std::string>& argv, pid_t group, bool idle = false
     // never send the signal: then leave at once.
     if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent || setpgid(0, group) != 0) _exit(127);
     const sched_param no_priority{};
-    if (idle && sched_setscheduler(0, SCHED_IDLE, &no_priority) != 0) _exit(127);  // a lower class is always granted
+    // A plain system call, as the others here; a lower class is always granted.
+    if (idle && sched_setscheduler(0, SCHED_IDLE, &no_priority) != 0) _exit(127);
     execvp(args[0], args.data());
     const int error = errno;
     (void)!write(exec_error[1], &error, sizeof error);
