@@ -9,7 +9,8 @@ writes what the user sees of each:
   (the canonical scenario) and `--json`;
 - for every variant that loads: `sim`'s timeseries.csv and links.csv (SHA-256 of the bytes),
   summary.json without its timing and provenance keys, the scenario_sha256 and the run id;
-- with --run K: the first K loading variants also as `run --clock virtual`, the same digests.
+- with --run K: the first K loading variants (but fleet-128's) also as `run --clock virtual`, the
+  same digests.
 
   scenario_variants.py list                         the variants, one per line
   scenario_variants.py record TASKSYNC OUT.json [--sim] [--run K]
@@ -270,7 +271,7 @@ def record(binary, target, sim, runs):
             entry["json"] = tasksync(binary, ["check", scenario, "--json"] + sets, ROOT).stdout
             if sim:
                 entry["sim"] = outputs(binary, ["sim"], scenario, overrides, os.path.join(work, str(number)))
-            if ran < runs:
+            if ran < runs and f != "fleet-128.yaml":  # 128 processes: tests/scale runs it
                 ran += 1
                 entry["run"] = outputs(binary, ["run", "--clock", "virtual", "--run-id", f"variant{number}x{os.getpid()}"],
                                        scenario, overrides, os.path.join(work, str(number)))
