@@ -224,7 +224,7 @@ def comparable_summary(path):
     """summary.json without what depends on the clock, the build or the host."""
     with open(path) as f:
         s = json.load(f)
-    for key in ("wall_seconds", "provenance", "build", "host", "started", "finished", "mode", "timings"):
+    for key in ("wall_seconds", "git_revision", "mode"):
         s.pop(key, None)
     return s
 
@@ -234,9 +234,11 @@ def outputs(binary, command, scenario, overrides, work):
     sets = [a for o in overrides for a in ("--set", o)]
     p = tasksync(binary, command + [scenario, "--out", out] + sets, ROOT)
     result = {"exit": p.returncode}
+    if p.returncode != 0:
+        result["stderr_tail"] = STAMP.sub(r"\1", p.stderr)[-600:]
     if os.path.exists(os.path.join(out, "summary.json")):
         summary = comparable_summary(os.path.join(out, "summary.json"))
-        result["run_id"] = summary.pop("run_id", None)
+        result["run_id"] = summary.pop("run_id", None) if command[0] == "sim" else None  # run: --run-id
         result["scenario_sha256"] = summary.get("scenario_sha256")
         if command[0] == "run":  # what only a run over DDS has (tests/scale/scale_test.py)
             for key in ("telemetry_invalid", "telemetry_dropped", "rejected", "telemetry_gaps", "coordinator_gap",
@@ -247,7 +249,7 @@ def outputs(binary, command, scenario, overrides, work):
                 for key in [k for k in a if k.startswith("clock_offset")]:
                     a.pop(key)
             for l in summary.get("links", []):
-                for key in [k for k in l if k.startswith(("dds_", "network_latency"))]:
+                for key in [k for k in l if k.startswith(("dds_", "network_latency", "clock_offset"))]:
                     l.pop(key)
         result["summary"] = summary
     for name in ("timeseries.csv", "links.csv"):
