@@ -1,6 +1,7 @@
 add_subdirectory(version)
 add_subdirectory(log)
 add_subdirectory(control)
+add_subdirectory(scenario)
 add_subdirectory(runtime)
 add_subdirectory(transport)
 add_subdirectory(distributed)

@@ -39,16 +39,19 @@ tasksync_test(control_tests
   control/trajectory_test.cpp
   control/sync_law_test.cpp
   control/graph_test.cpp)
+# agent/scenario: reading scenario files, their expansion and provenance; a table of bad inputs.
+tasksync_test(scenario_tests
+  scenario/config_node_test.cpp
+  scenario/scenario_test.cpp
+  scenario/bad_input_test.cpp
+  scenario/provenance_test.cpp)
 tasksync_test(runtime_tests
-  runtime/config_node_test.cpp
-  runtime/scenario_test.cpp
   runtime/run_metrics_test.cpp
   runtime/link_health_test.cpp
   runtime/agent_node_test.cpp
   runtime/operator_input_test.cpp
   runtime/reference_relay_test.cpp
   runtime/step_bounds_test.cpp
-  runtime/provenance_test.cpp
   runtime/simulator_test.cpp
   runtime/paper_claims_test.cpp
   runtime/urdf_fleet_test.cpp
@@ -119,7 +122,7 @@ function(tasksync_checked_copy original)
   target_compile_definitions(${original}_checked PUBLIC EIGEN_RUNTIME_NO_MALLOC)
   target_compile_options(${original}_checked PUBLIC -UNDEBUG)
 endfunction()
-foreach(library tasksync_plant tasksync_netem tasksync_control tasksync_runtime tasksync_wire)
+foreach(library tasksync_plant tasksync_netem tasksync_control tasksync_scenario tasksync_runtime tasksync_wire)
   tasksync_checked_copy(${library})
 endforeach()
 # Its own binary: it replaces the C allocator to count allocations, and runs the step on the

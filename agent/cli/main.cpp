@@ -20,8 +20,8 @@
 #include "tasksync/distributed/launcher.hpp"
 #include "tasksync/distributed/security.hpp"
 #include "tasksync/log/log.hpp"
-#include "tasksync/runtime/config_node.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/config_node.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/runtime/simulator.hpp"
 #include "tasksync/version/build_info.hpp"
 

@@ -1,9 +1,4 @@
 add_library(tasksync_runtime
-  src/config_node.cpp
-  src/scenario.cpp
-  src/scenario_expansion.cpp
-  src/provenance.cpp
-  src/plant_spec.cpp
   src/agent_core.cpp
   src/run_metrics.cpp
   src/reject_counts.cpp
@@ -20,5 +15,4 @@ add_library(tasksync_runtime
 add_library(tasksync::runtime ALIAS tasksync_runtime)
 target_include_directories(tasksync_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasksync_runtime
-  PUBLIC tasksync::control tasksync::netem tasksync::version yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE OpenSSL::Crypto)
+  PUBLIC tasksync::scenario nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -19,13 +20,23 @@ std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-bool probability_ok(double p) { return p >= 0.0 && p <= 1.0; }
+void expect_probability(double p, const char* field) {
+  if (!(p >= 0.0 && p <= 1.0)) throw FieldError(field, "expected a probability in [0, 1]");
+}
+
+void expect_positive(double value, const char* field) {
+  if (!(value > 0.0)) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", value);
+    throw FieldError(field, std::string("expected a positive number, got ") + got);
+  }
+}
 
 }  // namespace
 
 bool LinkModelSpec::impaired() const {
   return jitter.kind != JitterModel::Kind::kNone || loss.kind != LossModel::Kind::kNone ||
-         duplicate_probability > 0.0 || reorder_probability > 0.0 || !faults.empty();
+         duplicate_probability > 0.0 || reorder.probability > 0.0 || !faults.empty();
 }
 
 double LinkModelSpec::min_delay() const {
@@ -39,26 +50,33 @@ double LinkModelSpec::max_delay() const {
   double steps = 0.0;
   for (const LinkFault& f : faults) steps += f.kind == LinkFault::Kind::kDelayStep ? std::max(0.0, f.extra_delay) : 0.0;
   const double jitter_high = jitter.kind == JitterModel::Kind::kNone ? 0.0 : jitter.bound;
-  return delay.upper_bound() + steps + jitter_high + (reorder_probability > 0.0 ? reorder_delay : 0.0);
+  return delay.upper_bound() + steps + jitter_high + (reorder.probability > 0.0 ? reorder.delay : 0.0);
 }
 
 LinkModel::LinkModel(LinkModelSpec spec) : spec_(std::move(spec)) {
   const JitterModel& j = spec_.jitter;
   if (j.kind != JitterModel::Kind::kNone) {
-    if (!(j.scale > 0.0) || !(j.bound > 0.0)) throw std::invalid_argument("jitter: scale and bound must be > 0");
-    if (!(j.correlation >= 0.0 && j.correlation < 1.0)) throw std::invalid_argument("jitter: correlation must be in [0, 1)");
-    if (j.kind == JitterModel::Kind::kPareto && !(j.shape > 0.0)) throw std::invalid_argument("jitter: shape must be > 0");
+    expect_positive(j.scale, "jitter.scale");
+    expect_positive(j.shape, "jitter.shape");
+    expect_positive(j.bound, "jitter.bound");
+    if (!(j.correlation >= 0.0 && j.correlation < 1.0)) throw FieldError("jitter.correlation", "expected a value in [0, 1)");
   }
   const LossModel& l = spec_.loss;
-  for (double p : {l.probability, l.good_to_bad, l.bad_to_good, l.loss_in_good, l.loss_in_bad,
-                   spec_.duplicate_probability, spec_.reorder_probability}) {
-    if (!probability_ok(p)) throw std::invalid_argument("link model: probabilities must be in [0, 1]");
-  }
-  if (spec_.reorder_delay < 0.0) throw std::invalid_argument("reorder: delay must be >= 0");
-  for (const LinkFault& f : spec_.faults) {
-    if (!(f.end >= f.start)) throw std::invalid_argument("fault: end must not precede start");
+  expect_probability(l.probability, "loss.probability");
+  expect_probability(l.good_to_bad, "loss.good_to_bad");
+  expect_probability(l.bad_to_good, "loss.bad_to_good");
+  expect_probability(l.loss_in_good, "loss.loss_in_good");
+  expect_probability(l.loss_in_bad, "loss.loss_in_bad");
+  expect_probability(spec_.duplicate_probability, "duplicate");
+  expect_probability(spec_.reorder.probability, "reorder.probability");
+  if (spec_.reorder.probability > 0.0) expect_positive(spec_.reorder.delay, "reorder.delay");
+  if (!(spec_.reorder.delay >= 0.0)) throw FieldError("reorder.delay", "expected a delay >= 0");
+  for (std::size_t i = 0; i < spec_.faults.size(); ++i) {
+    const LinkFault& f = spec_.faults[i];
+    const std::string at = "faults[" + std::to_string(i) + "].";
+    if (!(f.end >= f.start)) throw FieldError(at + "end", "expected end >= start");
     if (f.kind == LinkFault::Kind::kDelayStep && !(f.extra_delay >= 0.0)) {
-      throw std::invalid_argument("fault: a delay step must add a delay >= 0");
+      throw FieldError(at + "extra_delay", "expected a delay >= 0");
     }
   }
 }
@@ -131,7 +149,7 @@ Arrival LinkModel::fate(long step, double send_time) {
     jitter = std::clamp(jitter, j.kind == JitterModel::Kind::kPareto ? 0.0 : -j.bound, j.bound);
   }
   a.due = std::max(send_time, base_due(send_time) + jitter);  // never before it was sent
-  if (uniform(step, kReorder) < spec_.reorder_probability) a.due += spec_.reorder_delay;
+  if (uniform(step, kReorder) < spec_.reorder.probability) a.due += spec_.reorder.delay;
   if (uniform(step, kDuplicate) < spec_.duplicate_probability) a.copies = 2;
   return a;
 }

@@ -24,7 +24,7 @@
 #include "tasksync/netem/shim.hpp"
 #include "tasksync/plant/types.hpp"
 #include "tasksync/runtime/agent_node.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 // ---- allocation counter (global, this binary only) -------------------------------------------
 // GCC cannot see that these news and deletes belong together (they are both malloc/free).

@@ -9,9 +9,9 @@
 #include "tasksync/campaign/campaign.hpp"
 #include "tasksync/campaign/database.hpp"
 #include "tasksync/campaign/plan.hpp"
-#include "tasksync/runtime/config_node.hpp"
-#include "tasksync/runtime/provenance.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/config_node.hpp"
+#include "tasksync/scenario/provenance.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync::campaign {
 namespace {

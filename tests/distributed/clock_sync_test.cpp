@@ -13,7 +13,7 @@
 #include "runtime/run_helpers.hpp"
 #include "tasksync/distributed/process_options.hpp"
 #include "tasksync/distributed/wire.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/transport/dds_transport.hpp"
 
 namespace tasksync {

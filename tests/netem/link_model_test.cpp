@@ -131,8 +131,8 @@ TEST(LinkModel, DelayStepAddsDuringItsWindow) {
 TEST(LinkModel, DuplicationAndReorderingRatesMatch) {
   LinkModelSpec spec = constant_delay(0.1);
   spec.duplicate_probability = 0.02;
-  spec.reorder_probability = 0.1;
-  spec.reorder_delay = 0.05;
+  spec.reorder.probability = 0.1;
+  spec.reorder.delay = 0.05;
   LinkModel model(spec);
   long duplicated = 0, held_back = 0;
   for (long k = 0; k < kSamples; ++k) {

@@ -10,9 +10,9 @@
 #include <iterator>
 
 #include "run_helpers.hpp"
-#include "tasksync/runtime/config_node.hpp"
-#include "tasksync/runtime/plant_spec.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/config_node.hpp"
+#include "tasksync/scenario/plant_spec.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/runtime/simulator.hpp"
 
 namespace tasksync {

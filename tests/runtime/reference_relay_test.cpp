@@ -9,8 +9,8 @@
 #include <cmath>
 
 #include "run_helpers.hpp"
-#include "tasksync/runtime/config_node.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/config_node.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/runtime/simulator.hpp"
 
 namespace tasksync {

@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "run_helpers.hpp"
-#include "tasksync/runtime/plant_spec.hpp"
+#include "tasksync/scenario/plant_spec.hpp"
 
 namespace tasksync {
 namespace {

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "runtime/run_helpers.hpp"
-#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/scenario/config_node.hpp"
 
 namespace tasksync::campaign {
 namespace {

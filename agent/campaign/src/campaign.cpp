@@ -7,9 +7,9 @@
 #include <set>
 #include <sstream>
 
-#include "tasksync/runtime/config_node.hpp"
-#include "tasksync/runtime/provenance.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/config_node.hpp"
+#include "tasksync/scenario/provenance.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/version/build_info.hpp"
 
 namespace tasksync::campaign {

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/scenario/config_node.hpp"
 #include "tasksync/version/build_info.hpp"
 
 namespace tasksync::campaign {

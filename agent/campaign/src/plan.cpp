@@ -8,9 +8,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "tasksync/runtime/config_node.hpp"
-#include "tasksync/runtime/provenance.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/config_node.hpp"
+#include "tasksync/scenario/provenance.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/runtime/simulator.hpp"
 
 extern char** environ;

@@ -15,7 +15,7 @@
 #include "tasksync/campaign/database.hpp"
 #include "tasksync/campaign/plan.hpp"
 #include "tasksync/log/log.hpp"
-#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/scenario/config_node.hpp"
 
 extern char** environ;
 

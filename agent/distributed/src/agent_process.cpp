@@ -13,7 +13,7 @@
 #include "tasksync/distributed/clock_sync.hpp"
 #include "tasksync/distributed/security.hpp"
 #include "tasksync/log/log.hpp"
-#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/scenario/config_node.hpp"
 #include "tasksync/runtime/simulator.hpp"
 #include "tasksync/transport/dds_transport.hpp"
 

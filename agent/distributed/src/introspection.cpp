@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "tasksync.pb.h"
-#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/scenario/config_node.hpp"
 #include "tasksync/transport/dds_transport.hpp"
 
 namespace tasksync {

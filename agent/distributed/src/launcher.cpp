@@ -17,7 +17,7 @@
 
 #include "tasksync/distributed/security.hpp"
 #include "tasksync/log/log.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
 namespace {

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <memory>
 
-#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/scenario/config_node.hpp"
 
 namespace tasksync {
 namespace {

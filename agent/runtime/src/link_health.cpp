@@ -38,9 +38,11 @@ const char* to_string(DropCause cause) {
 LinkHealth::LinkHealth(const FailurePolicy& policy, double dt, bool joining)
     : policy_(policy),
       dt_(dt),
-      ramp_(policy.fade > 0.0 ? dt / policy.fade : 1.0),
+      ramp_(dt / policy.fade),
       state_(joining ? LinkState::kDropped : LinkState::kWaiting),
-      hears_(!joining) {}
+      hears_(!joining) {
+  policy_.check(dt);
+}
 
 void LinkHealth::log(double t, LinkEvent::Kind kind, DropCause cause) {
   if (event_total_ < kMaxEvents) events_[event_total_] = {kind, t, cause};

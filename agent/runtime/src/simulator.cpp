@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "tasksync/runtime/agent_node.hpp"
-#include "tasksync/runtime/provenance.hpp"
+#include "tasksync/scenario/provenance.hpp"
 #include "tasksync/runtime/run_recorder.hpp"
 
 namespace tasksync {

@@ -13,6 +13,14 @@ struct SinusoidTerm {
   double phase = 0.0; ///< [rad]
 };
 
+/// A term's scenario keys (a link's `delay.terms`).
+template <class Keys>
+void describe(Keys& k, SinusoidTerm& t) {
+  k.required("amplitude", t.amplitude);
+  k.required("omega", t.omega);
+  k.optional("phase", t.phase);
+}
+
 /// One point (t, T) of a recorded delay trace.
 struct TracePoint {
   double t;      ///< [s]

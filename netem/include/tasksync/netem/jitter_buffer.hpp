@@ -16,6 +16,8 @@
 #include <limits>
 #include <vector>
 
+#include "tasksync/netem/field_error.hpp"
+
 namespace tasksync::netem {
 
 struct JitterBufferOptions {
@@ -30,6 +32,21 @@ struct JitterBufferOptions {
   bool arrival_order = false;
 };
 
+/// The keys of a link's `buffer` block, one per field.
+template <class Keys>
+void describe(Keys& k, JitterBufferOptions& b) {
+  k.optional("playout_delay", b.playout_delay);
+  k.optional("adaptive", b.adaptive);
+  k.optional("window", b.window);
+  k.optional("max_rate", b.max_rate);
+  k.optional("max_age", b.max_age);
+  k.optional("interpolate", b.interpolate);
+  k.optional("arrival_order", b.arrival_order);
+}
+
+/// The options' ranges, and the combinations that cannot play. @throws FieldError naming the field.
+void check(const JitterBufferOptions& options);
+
 template <typename Value>
 class JitterBuffer {
  public:
@@ -39,6 +56,7 @@ class JitterBuffer {
   /// window; the oldest go first when full.
   JitterBuffer(JitterBufferOptions options, std::size_t capacity)
       : options_(options), recent_(capacity) {
+    check(options_);
     assert(capacity >= 2);
     samples_.reserve(capacity);
   }

@@ -8,8 +8,12 @@
 #include <vector>
 
 #include "tasksync/netem/delay_model.hpp"
+#include "tasksync/netem/field_error.hpp"
 
 namespace tasksync::netem {
+
+// The `describe` functions declare each type's scenario keys, one per field (the scenario
+// loader's block_reader.hpp walks them; docs/netem.md lists them). The ranges are LinkModel's.
 
 /// Extra delay added to each sample on top of T, bounded to [-bound, bound] (Pareto: [0, bound]).
 struct JitterModel {
@@ -20,6 +24,16 @@ struct JitterModel {
   double bound = 0.0;        ///< |jitter| <= bound [s] (> 0 unless kNone)
   double correlation = 0.0;  ///< rho in [0, 1): j_k = rho e_{k-1} + sqrt(1 - rho^2) e_k
 };
+
+template <class Keys>
+void describe(Keys& k, JitterModel& j) {
+  using Kind = JitterModel::Kind;
+  k.required("kind", j.kind, {{"uniform", Kind::kUniform}, {"normal", Kind::kNormal}, {"pareto", Kind::kPareto}});
+  k.required("scale", j.scale);
+  k.optional("shape", j.shape);
+  k.required("bound", j.bound);
+  k.optional("correlation", j.correlation);
+}
 
 /// Loss: independent (Bernoulli) or bursty (two-state Gilbert-Elliott chain, one step a sample).
 struct LossModel {
@@ -32,6 +46,29 @@ struct LossModel {
   double loss_in_bad = 1.0;   ///< P(lost | bad)
 };
 
+template <class Keys>
+void describe(Keys& k, LossModel& l) {
+  using Kind = LossModel::Kind;
+  k.required("kind", l.kind, {{"bernoulli", Kind::kBernoulli}, {"gilbert_elliott", Kind::kGilbertElliott}});
+  k.required_if(l.kind == Kind::kBernoulli, "probability", l.probability);
+  k.required_if(l.kind == Kind::kGilbertElliott, "good_to_bad", l.good_to_bad);
+  k.required_if(l.kind == Kind::kGilbertElliott, "bad_to_good", l.bad_to_good);
+  k.optional("loss_in_good", l.loss_in_good);
+  k.optional("loss_in_bad", l.loss_in_bad);
+}
+
+/// netem's reorder: a sample is held back by `delay` with this probability.
+struct ReorderModel {
+  double probability = 0.0;
+  double delay = 0.0;  ///< [s], > 0 when probability > 0 (holding back by nothing reorders nothing)
+};
+
+template <class Keys>
+void describe(Keys& k, ReorderModel& r) {
+  k.required("probability", r.probability);
+  k.required("delay", r.delay);
+}
+
 /// A scheduled fault over send times [start, end] [s].
 struct LinkFault {
   enum class Kind {
@@ -43,13 +80,21 @@ struct LinkFault {
   double extra_delay = 0.0;  ///< [s]
 };
 
+template <class Keys>
+void describe(Keys& k, LinkFault& f) {
+  using Kind = LinkFault::Kind;
+  k.required("kind", f.kind, {{"down", Kind::kDown}, {"delay_step", Kind::kDelayStep}});
+  k.required("start", f.start);
+  k.required("end", f.end);
+  k.required_if(f.kind == Kind::kDelayStep, "extra_delay", f.extra_delay);
+}
+
 struct LinkModelSpec {
   DelayModel delay;
   JitterModel jitter;
   LossModel loss;
   double duplicate_probability = 0.0;  ///< P(a second copy, due with the first)
-  double reorder_probability = 0.0;    ///< P(a sample is held back by reorder_delay), as netem's reorder
-  double reorder_delay = 0.0;          ///< [s]
+  ReorderModel reorder;
   std::vector<LinkFault> faults;
   std::uint64_t seed = 1;
 
@@ -61,6 +106,19 @@ struct LinkModelSpec {
   double max_delay() const;
 };
 
+/// The keys of a link model, written in a link entry or `operator.link`. `delay` has forms of its
+/// own and `seed` is derived per direction: the loader reads both.
+template <class Keys>
+void describe(Keys& k, LinkModelSpec& m) {
+  k.custom("delay");
+  k.optional("jitter", m.jitter);
+  k.optional("loss", m.loss);
+  k.optional("duplicate", m.duplicate_probability);
+  k.optional("reorder", m.reorder);
+  k.optional("faults", m.faults);
+  k.custom("seed");
+}
+
 /// The fate of one sample.
 struct Arrival {
   bool lost = false;
@@ -70,7 +128,7 @@ struct Arrival {
 
 class LinkModel {
  public:
-  /// @throws std::invalid_argument on out-of-range parameters (probabilities, bounds).
+  /// @throws FieldError naming the parameter out of range (probabilities, bounds, fault windows).
   explicit LinkModel(LinkModelSpec spec);
 
   const LinkModelSpec& spec() const { return spec_; }

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
 

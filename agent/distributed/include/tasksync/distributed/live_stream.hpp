@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "tasksync/runtime/agent_node.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
 

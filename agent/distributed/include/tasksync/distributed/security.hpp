@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/transport/dds_transport.hpp"
 
 namespace tasksync {

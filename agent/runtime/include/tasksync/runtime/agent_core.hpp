@@ -1,13 +1,13 @@
 #pragma once
 // One agent's computation: its plant and its controller, stepped in two phases so that every
 // agent's output r_i exists before anyone computes its synchronizing control. Shared by the
-// in-process simulator and (later) the networked agent process.
+// in-process simulator and the agent processes (through AgentNode).
 
 #include <memory>
 #include <span>
 
 #include "tasksync/control/sync_law.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
 

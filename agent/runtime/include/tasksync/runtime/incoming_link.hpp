@@ -18,12 +18,9 @@
 #include "tasksync/netem/shim.hpp"
 #include "tasksync/runtime/link_health.hpp"
 #include "tasksync/runtime/link_result.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
-
-/// Incoming links per agent.
-inline constexpr int kMaxIncomingLinks = 16;
 
 /// The leader's reference as one agent tells it (`operator.followers.share`, docs/operator.md):
 /// [o (m): the leader's offset from the nominal Xd [m]; h: 1 while the offset is anchored in the

@@ -16,21 +16,9 @@
 #include <array>
 #include <cstddef>
 
-namespace tasksync {
+#include "tasksync/scenario/failure_policy.hpp"
 
-/// The scenario's `failure` block [s].
-struct FailurePolicy {
-  /// Staleness the last value holds through; beyond it the edge fades (a missed deadline). Also
-  /// the longest gap the delay operator interpolates across, and the DDS deadline of outputs.
-  double deadline = 0.05;
-  double fade = 0.25;             ///< the weight's ramp 1 -> 0 (and back on re-admission)
-  double drop_after = 0.5;        ///< staleness that drops the edge without DDS's verdict
-  double readmit_after = 0.1;     ///< fresh, alive and heard this long before re-admission
-  double liveliness_lease = 0.25;  ///< DDS liveliness lease of the output writers (AUTOMATIC)
-  /// A joining agent stays out of the graph (tracking alone) until its tracking error |X - Xd|
-  /// is below this [m]: an arm far from its path would pull its neighbours off theirs.
-  double rejoin_tracking_error = 0.01;
-};
+namespace tasksync {
 
 enum class LinkState {
   kWaiting,  ///< nothing arrived yet (run start): weight 0, not yet evidence of anything
@@ -58,7 +46,7 @@ class LinkHealth {
   static constexpr std::size_t kMaxEvents = 32;
 
   /// @param joining an agent (re)starting into a running group begins with every edge dropped,
-  /// so it and its neighbours readmit each other alike.
+  /// so it and its neighbours readmit each other alike. @throws FieldError (FailurePolicy::check).
   LinkHealth(const FailurePolicy& policy, double dt, bool joining);
 
   /// Once per control step at time t. `staleness`: how long the delay operator has had no new

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "tasksync/runtime/link_result.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
 

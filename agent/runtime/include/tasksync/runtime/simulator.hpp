@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/control/task_space_controller.hpp"
 
 namespace tasksync {

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
 

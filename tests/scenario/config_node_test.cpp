@@ -1,14 +1,14 @@
 // The strict YAML reader: typed reads, the "FILE: FIELD: expected ..." message of every error,
 // unknown keys, `extends` merging across files, and `--set` overrides.
 
-#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/scenario/config_node.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <functional>
 
-#include "run_helpers.hpp"
+#include "runtime/run_helpers.hpp"
 
 namespace tasksync {
 namespace {

@@ -1,4 +1,4 @@
-#include "tasksync/runtime/provenance.hpp"
+#include "tasksync/scenario/provenance.hpp"
 
 #include <openssl/evp.h>
 
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/version/build_info.hpp"
 
 namespace tasksync {

@@ -1,14 +1,14 @@
 // Provenance: SHA-256 against the FIPS 180-2 vectors, the canonical form of a resolved scenario
 // (order- and layout-free, a fixed point of load + emit), run ids, and the keys in summary.json.
 
-#include "tasksync/runtime/provenance.hpp"
+#include "tasksync/scenario/provenance.hpp"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "run_helpers.hpp"
-#include "tasksync/runtime/scenario.hpp"
+#include "runtime/run_helpers.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/version/build_info.hpp"
 
 namespace tasksync {

@@ -1,16 +1,16 @@
 // Scenario loading: the shipped scenarios, `extends`, `--set`, and every class of bad input
 // giving a ConfigError that names the file, the field and what was expected.
 
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
 
 #include <set>
 #include <sstream>
 
-#include "run_helpers.hpp"
-#include "tasksync/runtime/config_node.hpp"
-#include "tasksync/runtime/plant_spec.hpp"
+#include "runtime/run_helpers.hpp"
+#include "tasksync/scenario/config_node.hpp"
+#include "tasksync/scenario/plant_spec.hpp"
 
 namespace tasksync {
 namespace {

@@ -1,4 +1,4 @@
-#include "tasksync/runtime/scenario.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -7,10 +7,10 @@
 #include <map>
 #include <set>
 
-#include "tasksync/runtime/config_node.hpp"
-#include "tasksync/runtime/incoming_link.hpp"
-#include "tasksync/runtime/provenance.hpp"
-#include "tasksync/runtime/scenario_expansion.hpp"
+#include "tasksync/scenario/block_reader.hpp"
+#include "tasksync/scenario/config_node.hpp"
+#include "tasksync/scenario/provenance.hpp"
+#include "tasksync/scenario/scenario_expansion.hpp"
 
 namespace tasksync {
 namespace {
@@ -380,22 +380,28 @@ std::vector<netem::TracePoint> read_trace(const ConfigNode& node, const std::str
   return points;
 }
 
+/// A link's `delay` block: a recorded trace, or an offset and sinusoid terms.
+struct DelayKeys {
+  double offset = 0.0;
+  std::vector<netem::SinusoidTerm> terms;
+  std::string trace;
+};
+
+template <class Keys>
+void describe(Keys& k, DelayKeys& d) {
+  k.optional("offset", d.offset);
+  k.optional("terms", d.terms);
+  k.optional("trace", d.trace);
+}
+
 netem::DelayModel parse_delay(const ConfigNode& node, const std::string& scenario_file) {
-  node.expect_keys({"offset", "terms", "trace"});
+  const DelayKeys keys = read_block<DelayKeys>(node);
   try {
     if (node.has("trace")) {
       if (node.has("offset") || node.has("terms")) node.fail("set trace, or offset and terms, not both");
       return netem::DelayModel::from_trace(read_trace(node["trace"], scenario_file));
     }
-    const double offset = node.has("offset") ? node["offset"].number() : 0.0;
-    std::vector<netem::SinusoidTerm> terms;
-    if (auto list = node.find("terms")) {
-      for (const ConfigNode& t : list->items()) {
-        t.expect_keys({"amplitude", "omega", "phase"});
-        terms.push_back({t["amplitude"].number(), t["omega"].number(), t.has("phase") ? t["phase"].number() : 0.0});
-      }
-    }
-    return netem::DelayModel(offset, std::move(terms));
+    return netem::DelayModel(keys.offset, keys.terms);
   } catch (const ConfigError&) {
     throw;
   } catch (const std::invalid_argument& e) {
@@ -403,135 +409,10 @@ netem::DelayModel parse_delay(const ConfigNode& node, const std::string& scenari
   }
 }
 
-double probability(const ConfigNode& node) {
-  const double p = node.number();
-  if (p < 0.0 || p > 1.0) node.fail("expected a probability in [0, 1]");
-  return p;
-}
-
-netem::JitterModel parse_jitter(const ConfigNode& node) {
-  node.expect_keys({"kind", "scale", "shape", "bound", "correlation"});
-  netem::JitterModel j;
-  const std::string kind = node["kind"].text();
-  if (kind == "uniform") j.kind = netem::JitterModel::Kind::kUniform;
-  else if (kind == "normal") j.kind = netem::JitterModel::Kind::kNormal;
-  else if (kind == "pareto") j.kind = netem::JitterModel::Kind::kPareto;
-  else node["kind"].fail("expected uniform, normal or pareto, got '" + kind + "'");
-  j.scale = node["scale"].positive_number();
-  j.bound = node["bound"].positive_number();
-  if (node.has("shape")) j.shape = node["shape"].positive_number();
-  if (node.has("correlation")) {
-    j.correlation = node["correlation"].number();
-    if (j.correlation < 0.0 || j.correlation >= 1.0) node["correlation"].fail("expected a value in [0, 1)");
-  }
-  return j;
-}
-
-netem::LossModel parse_loss(const ConfigNode& node) {
-  node.expect_keys({"kind", "probability", "good_to_bad", "bad_to_good", "loss_in_good", "loss_in_bad"});
-  netem::LossModel l;
-  const std::string kind = node["kind"].text();
-  if (kind == "bernoulli") {
-    l.kind = netem::LossModel::Kind::kBernoulli;
-    l.probability = probability(node["probability"]);
-  } else if (kind == "gilbert_elliott") {
-    l.kind = netem::LossModel::Kind::kGilbertElliott;
-    l.good_to_bad = probability(node["good_to_bad"]);
-    l.bad_to_good = probability(node["bad_to_good"]);
-    if (node.has("loss_in_good")) l.loss_in_good = probability(node["loss_in_good"]);
-    if (node.has("loss_in_bad")) l.loss_in_bad = probability(node["loss_in_bad"]);
-  } else {
-    node["kind"].fail("expected bernoulli or gilbert_elliott, got '" + kind + "'");
-  }
-  return l;
-}
-
-std::vector<netem::LinkFault> parse_faults(const ConfigNode& node) {
-  std::vector<netem::LinkFault> faults;
-  for (const ConfigNode& f : node.items()) {
-    f.expect_keys({"kind", "start", "end", "extra_delay"});
-    netem::LinkFault fault;
-    const std::string kind = f["kind"].text();
-    if (kind == "down") fault.kind = netem::LinkFault::Kind::kDown;
-    else if (kind == "delay_step") fault.kind = netem::LinkFault::Kind::kDelayStep;
-    else f["kind"].fail("expected down or delay_step, got '" + kind + "'");
-    fault.start = f["start"].number();
-    fault.end = f["end"].number();
-    if (fault.end < fault.start) f["end"].fail("expected end >= start");
-    if (fault.kind == netem::LinkFault::Kind::kDelayStep) {
-      fault.extra_delay = f["extra_delay"].number();
-      if (fault.extra_delay < 0.0) f["extra_delay"].fail("expected a delay >= 0");
-    }
-    faults.push_back(fault);
-  }
-  return faults;
-}
-
-netem::JitterBufferOptions parse_buffer(const ConfigNode& node) {
-  node.expect_keys({"playout_delay", "adaptive", "window", "max_rate", "max_age", "interpolate", "arrival_order"});
-  netem::JitterBufferOptions b;
-  if (node.has("playout_delay")) {
-    b.playout_delay = node["playout_delay"].number();
-    if (b.playout_delay < 0.0) node["playout_delay"].fail("expected a delay >= 0");
-  }
-  if (node.has("max_age")) b.max_age = node["max_age"].positive_number();
-  if (node.has("adaptive")) b.adaptive = node["adaptive"].boolean();
-  if (node.has("window")) b.window = node["window"].positive_number();
-  if (node.has("max_rate")) {
-    b.max_rate = node["max_rate"].positive_number();
-    if (b.max_rate >= 1.0) node["max_rate"].fail("expected a rate below 1 (eq. 22)");
-  }
-  if (node.has("interpolate")) b.interpolate = node["interpolate"].boolean();
-  if (node.has("arrival_order")) b.arrival_order = node["arrival_order"].boolean();
-  if (b.arrival_order && (b.interpolate || b.playout_delay > 0.0 || b.adaptive)) {
-    node["arrival_order"].fail("arrival_order plays samples as they come: no playout_delay, no interpolate");
-  }
-  if (b.interpolate && !(b.playout_delay > 0.0 || b.adaptive)) {
-    node["interpolate"].fail("interpolation needs a playout_delay > 0 or adaptive playout");
-  }
-  return b;
-}
-
 /// The seed of one directed link's random streams, from the scenario seed and the link's ends.
 std::uint64_t link_seed(std::uint64_t scenario_seed, int from_id, int to_id) {
   return scenario_seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(from_id) * 1000003ULL +
          static_cast<std::uint64_t>(to_id);
-}
-
-std::uint64_t parse_seed(const ConfigNode& seed) {
-  const int value = seed.integer();
-  if (value < 0) seed.fail("expected an integer >= 0");
-  return static_cast<std::uint64_t>(value);
-}
-
-/// Received r_j [m/s] and X_j [m] components beyond +-this are dropped as invalid.
-double parse_wire(const ConfigNode& wire) {
-  wire.expect_keys({"max_abs_value"});
-  const ConfigNode bound = wire["max_abs_value"];
-  const double max_abs_value = bound.positive_number();
-  if (!std::isfinite(max_abs_value)) bound.fail("expected a finite number");
-  return max_abs_value;
-}
-
-/// FailurePolicy's defaults, overridden key by key; the deadline must hold at least one step dt [s].
-FailurePolicy parse_failure(const ConfigNode& failure, double dt) {
-  failure.expect_keys({"deadline", "fade", "drop_after", "readmit_after", "liveliness_lease", "rejoin_tracking_error"});
-  FailurePolicy f;
-  const auto positive = [&](const char* key, double& value) {
-    if (auto v = failure.find(key)) value = v->positive_number();
-  };
-  positive("deadline", f.deadline);
-  positive("fade", f.fade);
-  positive("drop_after", f.drop_after);
-  positive("readmit_after", f.readmit_after);
-  positive("liveliness_lease", f.liveliness_lease);
-  positive("rejoin_tracking_error", f.rejoin_tracking_error);  // [m]
-  if (f.deadline < dt) failure["deadline"].fail("expected at least dt (" + std::to_string(dt) + " s)");
-  if (f.drop_after <= f.deadline) {
-    failure[failure.has("drop_after") ? "drop_after" : "deadline"].fail(
-        "expected drop_after > deadline (" + std::to_string(f.drop_after) + " <= " + std::to_string(f.deadline) + ")");
-  }
-  return f;
 }
 
 /// The DDS Security directory, relative to the scenario file's own.
@@ -545,28 +426,29 @@ std::string parse_security_dir(const ConfigNode& security, const std::string& sc
   return path;
 }
 
+/// The ranges of the scenario's own top-level numbers (docs/scenarios.md).
+void check_ranges(const Scenario& s) {
+  const auto positive = [](double value, const char* field) {
+    if (!(value > 0.0)) {
+      std::ostringstream got;
+      got << "expected a positive number, got " << value;
+      throw FieldError(field, got.str());
+    }
+  };
+  positive(s.duration, "duration");
+  positive(s.dt, "dt");
+  if (s.substeps < 1) throw FieldError("integrator.substeps", "expected an integer >= 1");
+  positive(s.sample_period, "output.sample_period");
+  if (s.sample_period < s.dt) throw FieldError("output.sample_period", "expected at least dt");
+  if (s.ks < 0.0) throw FieldError("sync.Ks", "expected Ks >= 0");
+  positive(s.sync_d, "sync.d");
+  positive(s.wire_max_abs_value, "wire.max_abs_value");
+}
+
 void check_whole_steps(const ConfigNode& duration, const Scenario& s) {
   if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
     duration.fail("expected a whole number of control steps dt");
   }
-}
-
-/// RK4 steps per control step.
-int parse_substeps(const ConfigNode& integrator) {
-  integrator.expect_keys({"substeps"});
-  const ConfigNode substeps = integrator["substeps"];
-  const int value = substeps.integer();
-  if (value < 1) substeps.fail("expected an integer >= 1");
-  return value;
-}
-
-/// timeseries.csv row spacing [s], at least one control step dt.
-double parse_sample_period(const ConfigNode& output, double dt) {
-  output.expect_keys({"sample_period"});
-  const ConfigNode period = output["sample_period"];
-  const double value = period.positive_number();
-  if (value < dt) period.fail("expected at least dt");
-  return value;
 }
 
 /// Xd(t) = offset + amplitude sin(omega t + phase), per axis; offset sets the axis count.
@@ -582,21 +464,6 @@ SinusoidTrajectory parse_trajectory(const ConfigNode& traj) {
   };
   return {axis_vector("offset", 0.0), axis_vector("amplitude", 0.0), axis_vector("omega", 0.0),
           axis_vector("phase", 0.0)};
-}
-
-/// Sets s.law and s.ks; returns the d_ji of every link that sets none.
-double parse_sync(const ConfigNode& sync, Scenario& s) {
-  sync.expect_keys({"law", "Ks", "d"});
-  const std::string law = sync["law"].text();
-  if (law == "none") s.law = SyncLaw::kNone;
-  else if (law == "eq17") s.law = SyncLaw::kOutput;
-  else if (law == "eq25") s.law = SyncLaw::kDelayCompensated;
-  else sync["law"].fail("expected none, eq17 or eq25, got '" + law + "'");
-  if (s.law != SyncLaw::kNone || sync.has("Ks")) {
-    s.ks = sync["Ks"].number();
-    if (s.ks < 0.0) sync["Ks"].fail("expected Ks >= 0");
-  }
-  return sync.has("d") ? sync["d"].positive_number() : 1.0;
 }
 
 /// The scenario-wide `controller` block, whose keys every agent's own block may override.
@@ -640,21 +507,24 @@ std::vector<std::pair<int, int>> link_directions(const ConfigNode& entry, const 
   return {{a, b}, {b, a}};
 }
 
-/// Delay T(t) and impairments of a link entry; the seed is set per direction.
-netem::LinkModelSpec parse_link_model(const ConfigNode& entry, const std::string& scenario_file) {
-  netem::LinkModelSpec model;
-  if (entry.has("delay")) model.delay = parse_delay(entry["delay"], scenario_file);
-  if (entry.has("jitter")) model.jitter = parse_jitter(entry["jitter"]);
-  if (entry.has("loss")) model.loss = parse_loss(entry["loss"]);
-  if (entry.has("duplicate")) model.duplicate_probability = probability(entry["duplicate"]);
-  if (entry.has("reorder")) {
-    const ConfigNode reorder = entry["reorder"];
-    reorder.expect_keys({"probability", "delay"});
-    model.reorder_probability = probability(reorder["probability"]);
-    model.reorder_delay = reorder["delay"].positive_number();
+/// Delay T(t) and impairments of a link entry, read into `link` with its buffer and d; the
+/// seed is set per direction.
+void read_link_settings(const ConfigNode& entry, const std::string& scenario_file, LinkSpec& link) {
+  read_block_into(entry, link);
+  if (entry.has("delay")) link.model.delay = parse_delay(entry["delay"], scenario_file);
+  label_field_error(entry, [&] { netem::LinkModel{link.model}; });
+  if (link.buffer) {
+    label_field_error(entry["buffer"], [&] { netem::check(*link.buffer); });
+  } else if (link.model.impaired()) {
+    link.buffer = netem::JitterBufferOptions{};  // what arrives is what plays
   }
-  if (entry.has("faults")) model.faults = parse_faults(entry["faults"]);
-  return model;
+  if (!(link.d > 0.0)) entry["d"].fail("expected a positive number");
+}
+
+/// A link entry's own `seed`, if it sets one.
+std::optional<std::uint64_t> own_seed(const ConfigNode& entry) {
+  if (auto seed = entry.find("seed")) return value_of<std::uint64_t>(*seed);
+  return std::nullopt;
 }
 
 /// Appends one directed link of `entry` to s.links, once per (from, to) in `seen`.
@@ -677,27 +547,21 @@ void add_link(const ConfigNode& entry, const LinkSpec& link, std::set<std::pair<
 }
 
 /// Fills s.links from link entries, generated or hand-written; a link without its own d takes
-/// sync.d (`default_d`).
-void parse_links(const std::vector<ConfigNode>& entries, const std::map<int, int>& index_of_id, double default_d,
-                 Scenario& s) {
+/// sync.d.
+void parse_links(const std::vector<ConfigNode>& entries, const std::map<int, int>& index_of_id, Scenario& s) {
   std::set<std::pair<int, int>> seen;  // a hand-written link may not repeat a generated one either
   for (const LinkSpec& l : s.links) seen.insert({l.from, l.to});
   for (const ConfigNode& l : entries) {
-    l.expect_keys({"between", "from", "to", "delay", "jitter", "loss", "duplicate", "reorder", "faults",
-                   "seed", "buffer", "d"});
-    const std::vector<std::pair<int, int>> directions = link_directions(l, index_of_id);
     LinkSpec link;
-    link.model = parse_link_model(l, s.file);
-    std::optional<std::uint64_t> own_seed;
-    if (l.has("seed")) own_seed = static_cast<std::uint64_t>(l["seed"].integer());
-    if (l.has("buffer")) link.buffer = parse_buffer(l["buffer"]);
-    else if (link.model.impaired()) link.buffer = netem::JitterBufferOptions{};  // what arrives is what plays
-    link.d = l.has("d") ? l["d"].positive_number() : default_d;
+    link.d = s.sync_d;
+    read_link_settings(l, s.file, link);
+    const std::vector<std::pair<int, int>> directions = link_directions(l, index_of_id);
+    const std::optional<std::uint64_t> seed = own_seed(l);
     for (const auto& [from, to] : directions) {
       link.from = from;
       link.to = to;
-      link.model.seed = own_seed ? *own_seed + static_cast<std::uint64_t>(from)
-                                 : link_seed(s.seed, s.agents[from].id, s.agents[to].id);
+      link.model.seed = seed ? *seed + static_cast<std::uint64_t>(from)
+                             : link_seed(s.seed, s.agents[from].id, s.agents[to].id);
       add_link(l, link, seen, s);
     }
   }
@@ -732,50 +596,30 @@ void check_graph(const ConfigNode& root, const CommunicationGraph& graph) {
 /// The `operator` block (docs/operator.md): the leader, the link from the coordinator, the limits
 /// and filters, and an optional recorded trace to replay.
 OperatorSpec parse_operator(const ConfigNode& node, const std::map<int, int>& index_of_id, const Scenario& s) {
-  node.expect_keys({"agent", "mode", "force", "link", "limits", "smoothing", "release", "trace", "script", "followers"});
   OperatorSpec op;
+  read_block_into(node, op);
   op.agent = agent_index(node["agent"], index_of_id);
   const int m = s.trajectory.dim();
-  if (auto mode = node.find("mode")) {
-    if (mode->text() == "force") {
-      op.mode = OperatorMode::kForce;
-    } else if (mode->text() != "target") {
-      mode->fail("expected target or force, got '" + mode->text() + "'");
-    }
-  }
-  if (auto force = node.find("force")) {
-    if (op.mode != OperatorMode::kForce) force->fail("expected only with mode: force");
-    force->expect_keys({"stiffness", "damping", "max"});
-    if (auto k = force->find("stiffness")) op.force.stiffness = k->positive_number();
-    if (auto d = force->find("damping")) {
-      op.force.damping = d->number();
-      if (op.force.damping < 0.0) d->fail("expected a damping >= 0 [N s/m]");
-    }
-    if (auto max = force->find("max")) op.force.max = max->positive_number();
+  if (op.mode != OperatorMode::kForce && node.has("force")) node["force"].fail("expected only with mode: force");
+  // Force mode leaves the leader's Xd nominal: there is no operator reference to relay.
+  if (op.followers.share && op.mode == OperatorMode::kForce) {
+    node["followers"]["share"].fail("expected false with mode: force");
   }
   if (auto link = node.find("link")) {
-    link->expect_keys({"delay", "jitter", "loss", "duplicate", "reorder", "faults", "seed"});
-    op.link = parse_link_model(*link, s.file);
+    read_block_into(*link, op.link);
+    if (link->has("delay")) op.link.delay = parse_delay((*link)["delay"], s.file);
+    label_field_error(*link, [&] { netem::LinkModel{op.link}; });
     // Its own stream: the coordinator is "agent 0" of link_seed.
-    op.link.seed = link->has("seed") ? static_cast<std::uint64_t>((*link)["seed"].integer())
-                                     : link_seed(s.seed, 0, s.agents[op.agent].id);
+    op.link.seed = own_seed(*link).value_or(link_seed(s.seed, 0, s.agents[op.agent].id));
   }
-  const ConfigNode limits = node["limits"];
-  limits.expect_keys({"speed", "rate", "workspace"});
-  if (auto speed = limits.find("speed")) op.speed = speed->positive_number();
-  if (auto rate = limits.find("rate")) {
-    op.rate = rate->number();
-    if (op.rate < 0.0 || op.rate > 1.0 / s.dt + 1e-9) {
-      rate->fail("expected commands per second in [0, 1/dt = " + std::to_string(1.0 / s.dt) + "] (0: one per step)");
+  const ConfigNode box = node["limits"]["workspace"];
+  for (const char* end : {"min", "max"}) {
+    if (box[end].yaml().size() != static_cast<std::size_t>(m)) {
+      box[end].fail("expected " + std::to_string(m) + " numbers (one per task axis), got " +
+                    std::to_string(box[end].yaml().size()));
     }
   }
-  const ConfigNode box = limits["workspace"];
-  box.expect_keys({"min", "max"});
-  const std::vector<double> lo = box["min"].numbers(m, "one per task axis");
-  const std::vector<double> hi = box["max"].numbers(m, "one per task axis");
-  op.workspace_min = Eigen::Map<const Eigen::VectorXd>(lo.data(), m);
-  op.workspace_max = Eigen::Map<const Eigen::VectorXd>(hi.data(), m);
-  if (!(op.workspace_min.array() < op.workspace_max.array()).all()) box["max"].fail("expected max > min on every axis");
+  label_field_error(node, [&] { op.check(s.dt); });
   // Every target the leader may be given must be reachable, by the leader and by the followers
   // it pulls there through the graph: a grid of 11 points per axis.
   const int points = static_cast<int>(std::pow(11, m));
@@ -792,23 +636,6 @@ OperatorSpec parse_operator(const ConfigNode& node, const std::map<int, int>& in
                  std::to_string(agent.id) + " (" + agent.plant.type_name() + ")");
       }
     }
-  }
-  // The filters are integrated at dt (semi-implicit Euler): a time constant of 2 dt or more.
-  const auto time_constant = [&](const ConfigNode& block, const char* key, double& value) {
-    if (auto v = block.find(key)) value = v->positive_number();
-    if (value < 2.0 * s.dt) (block.has(key) ? block[key] : block).fail(std::string(key) + ": expected a time constant >= 2 dt [s]");
-  };
-  time_constant(node, "smoothing", op.smoothing);
-  time_constant(node, "release", op.release);
-  if (auto followers = node.find("followers")) {
-    followers->expect_keys({"share", "smoothing"});
-    FollowerSharing& f = op.followers;
-    if (auto share = followers->find("share")) {
-      f.share = share->boolean();
-      // Force mode leaves the leader's Xd nominal: there is no operator reference to relay.
-      if (f.share && op.mode == OperatorMode::kForce) share->fail("expected false with mode: force");
-    }
-    time_constant(*followers, "smoothing", f.smoothing);
   }
   if (auto trace = node.find("trace")) {
     op.trace = (std::filesystem::path(s.file).parent_path() / trace->text()).string();
@@ -859,42 +686,28 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   YAML::Node root_yaml = ConfigNode::load_with_extends(file);
   for (const std::string& assignment : overrides) apply_override(root_yaml, assignment);
   const ConfigNode root(root_yaml, file, "");
-  root.expect_keys({"name", "description", "duration", "dt", "integrator", "trajectory",
-                    "controller", "sync", "fleet", "agents", "topology", "links", "output", "seed", "wire", "security",
-                    "failure", "operator", "ros2"});
 
   // Sections are read in a fixed order: a file with several errors always reports the same one.
   Scenario s;
   s.file = file;
   s.resolved_yaml = canonical_yaml(root_yaml);
   s.scenario_sha256 = sha256_hex(s.resolved_yaml);
-  s.name = root["name"].text();
-  if (auto d = root.find("description")) s.description = d->text();
-  s.duration = root["duration"].positive_number();
-  if (auto dt = root.find("dt")) s.dt = dt->positive_number();
-  if (auto seed = root.find("seed")) s.seed = parse_seed(*seed);
-  if (auto wire = root.find("wire")) s.wire_max_abs_value = parse_wire(*wire);
-  if (auto failure = root.find("failure")) s.failure = parse_failure(*failure, s.dt);
+  read_block_into(root, s);
+  label_field_error(root, [&] { check_ranges(s); });
+  label_field_error(root, [&] { s.failure.check(s.dt); }, "failure.");  // its defaults too: dt may exceed them
   if (auto security = root.find("security")) s.security_dir = parse_security_dir(*security, file);
-  if (auto ros2 = root.find("ros2")) {
-    ros2->expect_keys({"mirror"});
-    s.ros2_mirror = (*ros2)["mirror"].boolean();
-  }
   check_whole_steps(root["duration"], s);
-  if (auto integrator = root.find("integrator")) s.substeps = parse_substeps(*integrator);
-  if (auto output = root.find("output")) s.sample_period = parse_sample_period(*output, s.dt);
   s.trajectory = parse_trajectory(root["trajectory"]);
-  const double default_d = parse_sync(root["sync"], s);
   const std::optional<ConfigNode> controller_defaults = parse_controller_defaults(root);
   const AgentEntries agents = expand_agents(root, s.seed);
   const std::map<int, int> index_of_id = parse_agents(root, agents.entries, controller_defaults, s);
   check_trajectory(s, root, agents.template_of);
 
   if (auto topology = root.find("topology")) {
-    parse_links(expand_topology(*topology, s.agent_ids(), s.seed), index_of_id, default_d, s);
+    parse_links(expand_topology(*topology, s.agent_ids(), s.seed), index_of_id, s);
     check_incoming_limit(*topology, s, s.links.size());
   }
-  if (auto links = root.find("links")) parse_links(links->items(), index_of_id, default_d, s);
+  if (auto links = root.find("links")) parse_links(links->items(), index_of_id, s);
   check_incoming_limit(graph_key(root), s, s.links.size());
   check_graph(root, s.graph());
   if (auto op = root.find("operator")) s.operator_spec = parse_operator(*op, index_of_id, s);

@@ -52,7 +52,10 @@ class ConfigNode {
 
   /// @throws ConfigError naming the first key of this map not in `allowed`.
   void expect_keys(std::initializer_list<const char*> allowed) const;
+  void expect_keys(const std::vector<const char*>& allowed) const;
   [[noreturn]] void fail(const std::string& expected) const;
+  /// Fails at a field below this node: `relative` is its path from here ("jitter.correlation").
+  [[noreturn]] void fail_at(const std::string& relative, const std::string& expected) const;
 
  private:
   YAML::Node node_;

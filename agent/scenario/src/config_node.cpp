@@ -1,4 +1,4 @@
-#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/scenario/config_node.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -153,7 +153,16 @@ std::vector<double> ConfigNode::numbers(int expected, const std::string& what) c
   return out;
 }
 
+void ConfigNode::fail_at(const std::string& relative, const std::string& expected) const {
+  const std::string path = relative.empty() ? path_ : path_.empty() ? relative : path_ + "." + relative;
+  ConfigNode(node_, file_, path).fail(expected);
+}
+
 void ConfigNode::expect_keys(std::initializer_list<const char*> allowed) const {
+  expect_keys(std::vector<const char*>(allowed));
+}
+
+void ConfigNode::expect_keys(const std::vector<const char*>& allowed) const {
   if (!node_.IsMap()) fail("expected a mapping of keys to values");
   for (const auto& entry : node_) {
     const std::string key = entry.first.as<std::string>();

@@ -1,4 +1,4 @@
-#include "tasksync/runtime/plant_spec.hpp"
+#include "tasksync/scenario/plant_spec.hpp"
 
 #include <algorithm>
 

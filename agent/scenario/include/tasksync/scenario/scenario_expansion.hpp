@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-#include "tasksync/runtime/config_node.hpp"
+#include "tasksync/scenario/config_node.hpp"
 
 namespace tasksync {
 

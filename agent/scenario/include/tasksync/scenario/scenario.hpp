@@ -13,11 +13,15 @@
 
 #include "tasksync/netem/jitter_buffer.hpp"
 #include "tasksync/netem/link_model.hpp"
-#include "tasksync/runtime/link_health.hpp"
-#include "tasksync/runtime/operator_input.hpp"
-#include "tasksync/runtime/plant_spec.hpp"
+#include "tasksync/scenario/failure_policy.hpp"
+#include "tasksync/scenario/operator_spec.hpp"
+#include "tasksync/scenario/plant_spec.hpp"
 
 namespace tasksync {
+
+/// The most incoming links an agent takes: the runtime's per-link arrays (AgentNode, the
+/// telemetry) are sized by it, and the loader refuses a graph that needs more.
+inline constexpr int kMaxIncomingLinks = 16;
 
 struct AgentSpec {
   int id = 0;                      ///< user-facing id (the paper's agent number)
@@ -39,6 +43,23 @@ struct LinkSpec {
   const netem::DelayModel& delay() const { return model.delay; }
 };
 
+/// A link entry's keys: its ends (agent ids: `between` both ways, or `from` and `to`) and its
+/// settings, which `topology.link_defaults` sets for every generated link alike.
+template <class Keys>
+void describe_link_settings(Keys& k, LinkSpec& l) {
+  describe(k, l.model);
+  k.optional("buffer", l.buffer);
+  k.optional("d", l.d);
+}
+
+template <class Keys>
+void describe(Keys& k, LinkSpec& l) {
+  k.custom("between");
+  k.custom("from");
+  k.custom("to");
+  describe_link_settings(k, l);
+}
+
 struct Scenario {
   std::string file;
   /// The scenario after every `extends` and `--set`, in canonical form (canonical_yaml), and its
@@ -55,6 +76,7 @@ struct Scenario {
   std::vector<LinkSpec> links;
   SyncLaw law = SyncLaw::kNone;
   double ks = 0.0;
+  double sync_d = 1.0;          ///< sync.d: the d_ji of every link that sets none
   double sample_period = 0.01;  ///< timeseries.csv row spacing [s]
   std::uint64_t seed = 1;       ///< seeds every link model (each link draws its own stream)
   /// Received r_j and X_j components beyond +-this are dropped as invalid (docs/reliability.md).
@@ -79,6 +101,35 @@ struct Scenario {
   /// The agents' ids in scenario order.
   std::vector<int> agent_ids() const;
 };
+
+/// The top-level keys, in the order unknown-key messages list them; the blocks marked custom have
+/// forms of their own (scenario.cpp reads them), the others are read into their fields.
+template <class Keys>
+void describe(Keys& k, Scenario& s) {
+  k.required("name", s.name);
+  k.optional("description", s.description);
+  k.required("duration", s.duration);
+  k.optional("dt", s.dt);
+  k.optional_block("integrator", [&](auto& integrator) { integrator.required("substeps", s.substeps); });
+  k.custom("trajectory");
+  k.custom("controller");
+  k.block("sync", [&](auto& sync) {
+    sync.required("law", s.law, {{"none", SyncLaw::kNone}, {"eq17", SyncLaw::kOutput}, {"eq25", SyncLaw::kDelayCompensated}});
+    sync.required_if(s.law != SyncLaw::kNone, "Ks", s.ks);
+    sync.optional("d", s.sync_d);
+  });
+  k.custom("fleet");
+  k.custom("agents");
+  k.custom("topology");
+  k.custom("links");
+  k.optional_block("output", [&](auto& output) { output.required("sample_period", s.sample_period); });
+  k.optional("seed", s.seed);
+  k.optional_block("wire", [&](auto& wire) { wire.required("max_abs_value", s.wire_max_abs_value); });
+  k.custom("security");
+  k.optional("failure", s.failure);
+  k.custom("operator");
+  k.optional_block("ros2", [&](auto& ros2) { ros2.required("mirror", s.ros2_mirror); });
+}
 
 /// "none", "eq17" or "eq25".
 std::string to_string(SyncLaw law);

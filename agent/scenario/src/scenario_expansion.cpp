@@ -1,4 +1,4 @@
-#include "tasksync/runtime/scenario_expansion.hpp"
+#include "tasksync/scenario/scenario_expansion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,6 +6,9 @@
 #include <numeric>
 #include <random>
 #include <set>
+
+#include "tasksync/scenario/block_reader.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
 namespace {
@@ -326,7 +329,10 @@ std::vector<ConfigNode> expand_topology(const ConfigNode& topology, const std::v
   const std::vector<TopologyEdge> edges = topology_edges(topology, agent_ids, scenario_seed);
   const std::optional<ConfigNode> defaults = topology.find("link_defaults");
   if (defaults) {
-    defaults->expect_keys({"delay", "jitter", "loss", "duplicate", "reorder", "faults", "seed", "buffer", "d", "spread"});
+    LinkSpec settings;
+    std::vector<const char*> keys = keys_of([&](auto& k) { describe_link_settings(k, settings); });
+    keys.push_back("spread");
+    defaults->expect_keys(keys);
   }
   const std::optional<ConfigNode> spread = defaults ? defaults->find("spread") : std::nullopt;
   std::optional<std::mt19937_64> spread_rng;
