@@ -51,7 +51,7 @@ const BadInput kBadInputs[] = {
     {"paper-sim-sync.yaml", {"failure.drop_after=0.01"}, "failure.drop_after", "expected drop_after > deadline"},
     {"paper-sim-sync.yaml", {"failure.fade=0"}, "failure.fade", "expected a positive number"},
     {"paper-sim-sync.yaml", {"failure.grace=1"}, "failure.grace", "unknown key (expected one of: deadline, fade"},
-    {"paper-sim-sync.yaml", {"dt=0.1", "duration=1"}, "failure.deadline", "expected at least dt"},
+    {"paper-sim-sync.yaml", {"dt=0.1", "duration=1", "output.sample_period=0.1"}, "failure.deadline", "expected at least dt"},
     // Trajectory and controller.
     {"paper-sim-sync.yaml", {"trajectory.amplitude=[1, 2, 3]"}, "trajectory.amplitude", "expected 2 numbers"},
     {"paper-sim-sync.yaml", {"trajectory.speed=1"}, "trajectory.speed", "unknown key"},

@@ -426,7 +426,8 @@ std::string parse_security_dir(const ConfigNode& security, const std::string& sc
   return path;
 }
 
-/// The ranges of the scenario's own top-level numbers (docs/scenarios.md).
+/// The ranges of the scenario's own top-level numbers (docs/scenarios.md), and a whole number of
+/// control steps.
 void check_ranges(const Scenario& s) {
   const auto positive = [](double value, const char* field) {
     if (!(value > 0.0)) {
@@ -437,18 +438,15 @@ void check_ranges(const Scenario& s) {
   };
   positive(s.duration, "duration");
   positive(s.dt, "dt");
+  positive(s.wire_max_abs_value, "wire.max_abs_value");
+  if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
+    throw FieldError("duration", "expected a whole number of control steps dt");
+  }
   if (s.substeps < 1) throw FieldError("integrator.substeps", "expected an integer >= 1");
   positive(s.sample_period, "output.sample_period");
   if (s.sample_period < s.dt) throw FieldError("output.sample_period", "expected at least dt");
   if (s.ks < 0.0) throw FieldError("sync.Ks", "expected Ks >= 0");
   positive(s.sync_d, "sync.d");
-  positive(s.wire_max_abs_value, "wire.max_abs_value");
-}
-
-void check_whole_steps(const ConfigNode& duration, const Scenario& s) {
-  if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
-    duration.fail("expected a whole number of control steps dt");
-  }
 }
 
 /// Xd(t) = offset + amplitude sin(omega t + phase), per axis; offset sets the axis count.
@@ -693,10 +691,9 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   s.resolved_yaml = canonical_yaml(root_yaml);
   s.scenario_sha256 = sha256_hex(s.resolved_yaml);
   read_block_into(root, s);
-  label_field_error(root, [&] { check_ranges(s); });
   label_field_error(root, [&] { s.failure.check(s.dt); }, "failure.");  // its defaults too: dt may exceed them
   if (auto security = root.find("security")) s.security_dir = parse_security_dir(*security, file);
-  check_whole_steps(root["duration"], s);
+  label_field_error(root, [&] { check_ranges(s); });
   s.trajectory = parse_trajectory(root["trajectory"]);
   const std::optional<ConfigNode> controller_defaults = parse_controller_defaults(root);
   const AgentEntries agents = expand_agents(root, s.seed);
