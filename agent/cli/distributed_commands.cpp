@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <utility>
 
 #include "command.hpp"
 #include "summary_print.hpp"
@@ -43,15 +44,15 @@ std::shared_ptr<DistributedOptions> add_distributed_options(CLI::App* cmd) {
   return o;
 }
 
-/// The options as parsed, completed: --ros2, the clock and the timeout (its default grows with
-/// the agent count).
-ProcessOptions resolve(const DistributedOptions& o) {
+/// The options as parsed, completed (--ros2, the clock, the timeout, whose default grows with the
+/// agent count), and the scenario they name: loaded once, for the whole command.
+std::pair<ProcessOptions, Scenario> resolve(const DistributedOptions& o) {
   ProcessOptions process = o.process;
   if (o.ros2_mirror) process.overrides.push_back("ros2.mirror=true");
   process.clock = o.clock == "realtime" ? Clock::kRealtime : Clock::kVirtual;
-  process.timeout = o.timeout_s > 0 ? std::chrono::seconds(o.timeout_s)
-                                    : default_timeout(load_scenario(process.scenario_file, process.overrides).agents.size());
-  return process;
+  Scenario scenario = load_scenario(process.scenario_file, process.overrides);
+  process.timeout = o.timeout_s > 0 ? std::chrono::seconds(o.timeout_s) : default_timeout(scenario.agents.size());
+  return {std::move(process), std::move(scenario)};
 }
 
 /// A run id unique on this host: the topic prefix that keeps concurrent runs apart.
@@ -59,11 +60,10 @@ std::string fresh_run_id() {
   return "r" + std::to_string(getpid()) + "x" + std::to_string(monotonic_ns() % 1000000007);
 }
 
-int launch(LaunchOptions options) {
-  const Scenario s = load_scenario(options.process.scenario_file, options.process.overrides);
+int launch(const Scenario& s, LaunchOptions options) {
   if (options.out_dir.empty()) options.out_dir = "runs/" + s.name;
   if (options.process.run_id.empty()) options.process.run_id = fresh_run_id();
-  const int status = run_launcher(options);
+  const int status = run_launcher(s, options);
   const auto summary_file = options.out_dir / "summary.json";
   if (std::filesystem::exists(summary_file)) {
     std::ifstream in(summary_file);
@@ -92,12 +92,13 @@ void add_run_command(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"idle", "normal"}));
   commands.push_back({run,
                       [o, r] {
+                        auto [process, scenario] = resolve(*o);
                         LaunchOptions options;
-                        options.process = resolve(*o);
+                        options.process = std::move(process);
                         options.out_dir = o->out;
                         options.agent_wrapper = r->agent_wrapper;
                         options.idle_agents = r->agent_priority == "idle";
-                        return launch(options);
+                        return launch(scenario, options);
                       },
                       [] { return "launcher"; }});
 }
@@ -109,9 +110,9 @@ void add_agent_command(CLI::App& app, Commands& commands) {
   agent->add_option("--id", *id, "agent id in the scenario")->required();
   commands.push_back({agent,
                       [o, id] {
-                        ProcessOptions process = resolve(*o);
+                        auto [process, scenario] = resolve(*o);
                         if (process.run_id.empty()) process.run_id = "default";
-                        return run_agent(process, *id);
+                        return run_agent(scenario, process, *id);
                       },
                       [id] { return "agent[" + std::to_string(*id) + "]"; }});
 }
@@ -124,9 +125,9 @@ void add_coordinator_command(CLI::App& app, Commands& commands) {
                           "serve /status and /metrics on 127.0.0.1 at this port (0: any free port)");
   commands.push_back({coordinator,
                       [o] {
-                        ProcessOptions process = resolve(*o);
+                        auto [process, scenario] = resolve(*o);
                         if (process.run_id.empty()) process.run_id = "default";
-                        return run_coordinator(process, o->out);
+                        return run_coordinator(scenario, process, o->out);
                       },
                       [] { return "coordinator"; }});
 }

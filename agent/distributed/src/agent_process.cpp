@@ -422,8 +422,7 @@ void AgentProcess::linger() {
   }
 }
 
-int run_agent(const ProcessOptions& options, int id) {
-  const Scenario scenario = load_scenario(options.scenario_file, options.overrides);
+int run_agent(const Scenario& scenario, const ProcessOptions& options, int id) {
   const int index = wire::agent_index(scenario, static_cast<std::uint32_t>(id));
   if (index < 0) throw ConfigError(options.scenario_file + ": agents: no agent has id " + std::to_string(id));
 

@@ -283,9 +283,8 @@ int Coordinator::summarize(SteadyClock::time_point wall_start) {
   return end.status == "ok" ? 0 : 1;
 }
 
-int run_coordinator(const ProcessOptions& options, const std::filesystem::path& out_dir) {
+int run_coordinator(const Scenario& scenario, const ProcessOptions& options, const std::filesystem::path& out_dir) {
   const auto wall_start = Coordinator::SteadyClock::now();
-  const Scenario scenario = load_scenario(options.scenario_file, options.overrides);
   boost::asio::io_context io;
   bool interrupted = false;
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);

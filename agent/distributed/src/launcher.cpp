@@ -154,8 +154,7 @@ void raise_open_file_limit() {
 
 }  // namespace
 
-int run_launcher(const LaunchOptions& o) {
-  const Scenario scenario = load_scenario(o.process.scenario_file, o.process.overrides);  // bad input: exit 2
+int run_launcher(const Scenario& scenario, const LaunchOptions& o) {
   check_security_material(scenario);  // a bad file stops the run before any process starts (exit 2)
   // Every process of the run takes a participant index on this host (exit 2 if too few).
   check_participant_indices(o.process, static_cast<int>(scenario.agents.size()) + 1);

@@ -20,6 +20,7 @@
 #include "tasksync/distributed/process_options.hpp"
 #include "tasksync/netem/delay_statistics.hpp"
 #include "tasksync/runtime/agent_node.hpp"
+#include "tasksync/runtime/scenario.hpp"
 #include "tasksync/transport/transport.hpp"
 
 namespace tasksync {
@@ -133,9 +134,10 @@ class AgentProcess {
   StepTelemetry telemetry_;
 };
 
-/// Runs agent `id` over Cyclone DDS to the end of the scenario or until STOP / SIGINT / SIGTERM.
+/// Runs agent `id` of `scenario` (options' file with its overrides, loaded) over Cyclone DDS to
+/// the end of the scenario or until STOP / SIGINT / SIGTERM.
 /// @return exit status: 0 done, 1 failed (diverged, timed out, transport error).
 /// @throws ConfigError on bad input (exit status 2).
-int run_agent(const ProcessOptions& options, int id);
+int run_agent(const Scenario& scenario, const ProcessOptions& options, int id);
 
 }  // namespace tasksync

@@ -16,6 +16,7 @@
 #include "tasksync/distributed/process_options.hpp"
 #include "tasksync/distributed/telemetry_intake.hpp"
 #include "tasksync/runtime/run_recorder.hpp"
+#include "tasksync/runtime/scenario.hpp"
 #include "tasksync/transport/transport.hpp"
 
 namespace tasksync {
@@ -116,8 +117,9 @@ class Coordinator {
   SteadyClock::time_point wall_start_;  ///< when this process started
 };
 
+/// Runs the coordinator of `scenario` (options' file with its overrides, loaded).
 /// @return exit status: 0 done; 1 the run failed or was interrupted (summary.json still written,
 ///         "status" "failed" or "incomplete"). @throws ConfigError on bad input.
-int run_coordinator(const ProcessOptions& options, const std::filesystem::path& out_dir);
+int run_coordinator(const Scenario& scenario, const ProcessOptions& options, const std::filesystem::path& out_dir);
 
 }  // namespace tasksync

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "tasksync/distributed/process_options.hpp"
+#include "tasksync/runtime/scenario.hpp"
 
 namespace tasksync {
 
@@ -20,7 +21,8 @@ struct LaunchOptions {
   bool idle_agents = true;
 };
 
+/// `scenario`: options.process's file with its overrides, loaded (the processes started load it again).
 /// @return exit status: 0 when the coordinator and every agent succeeded, else 1.
-int run_launcher(const LaunchOptions& options);
+int run_launcher(const Scenario& scenario, const LaunchOptions& options);
 
 }  // namespace tasksync
