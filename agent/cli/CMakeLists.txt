@@ -1,6 +1,6 @@
 # One file per subcommand (or per group sharing options), registered by main (command.hpp).
 add_executable(tasksync main.cpp check.cpp sim.cpp distributed_commands.cpp report.cpp sweep.cpp introspection.cpp
-  summary_print.cpp)
+  help.cpp summary_print.cpp)
 target_link_libraries(tasksync PRIVATE tasksync::distributed tasksync::campaign CLI11::CLI11)
 install(TARGETS tasksync RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `tasksync report` and `sweep-report` run the plotting scripts installed beside the binary

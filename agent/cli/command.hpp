@@ -34,5 +34,7 @@ void add_agent_command(CLI::App& app, Commands& commands);
 void add_coordinator_command(CLI::App& app, Commands& commands);
 void add_ps_command(CLI::App& app, Commands& commands);
 void add_echo_command(CLI::App& app, Commands& commands);
+/// `help [CMD]`: after the others, to know them all.
+void add_help_command(CLI::App& app, Commands& commands);
 
 }  // namespace tasksync::cli

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"error", "warn", "info", "debug"}));
   Commands commands;
   for (auto add : {add_sim_command, add_check_command, add_report_command, add_sweep_command, add_sweep_report_command,
-                   add_run_command, add_agent_command, add_coordinator_command, add_ps_command, add_echo_command}) {
+                   add_run_command, add_agent_command, add_coordinator_command, add_ps_command, add_echo_command, add_help_command}) {
     add(app, commands);
   }
 

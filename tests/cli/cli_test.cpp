@@ -131,6 +131,25 @@ TEST(Cli, ResolvedScenarioRunsLikeTheOriginal) {
   EXPECT_NE(a["scenario_sha256"], test::read_json(dir.path() / "c/summary.json")["scenario_sha256"]);
 }
 
+// `help [CMD]` prints what --help prints; an unknown CMD is bad input, named with the known ones.
+TEST(Cli, HelpPrintsTheHelpOfTasksyncOrOfOneCommand) {
+  const auto top = run_tasksync("help");
+  ASSERT_EQ(top.status, 0) << top.output;
+  EXPECT_EQ(top.output, run_tasksync("--help").output);
+  for (const char* command : {"sim", "run", "sweep-report", "help"}) {
+    EXPECT_NE(top.output.find("\n  " + std::string(command) + " "), std::string::npos) << command << top.output;
+  }
+  const auto sim = run_tasksync("help sim");
+  ASSERT_EQ(sim.status, 0) << sim.output;
+  EXPECT_NE(sim.output.find("--out TEXT"), std::string::npos) << sim.output;
+  EXPECT_NE(sim.output.find("--run-id TEXT"), std::string::npos) << sim.output;
+  EXPECT_EQ(sim.output, run_tasksync("sim --help").output);
+  const auto unknown = run_tasksync("help nosuch");
+  EXPECT_EQ(unknown.status, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("help nosuch: no such command"), std::string::npos) << unknown.output;
+  EXPECT_NE(unknown.output.find("sim, check, report, sweep, sweep-report, run"), std::string::npos) << unknown.output;
+}
+
 TEST(Cli, FailedRunExitsWithOne) {
   const test::TempDir dir;
   const auto r = run_tasksync("sim " + scenario_path("paper-sim-sync.yaml") +
