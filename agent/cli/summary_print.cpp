@@ -1,6 +1,10 @@
 #include "summary_print.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace tasksync::cli {
 namespace {
@@ -12,6 +16,16 @@ std::string fixed(const nlohmann::json& value, int digits = 4) {
   return buffer;
 }
 
+/// The entries of an object keyed by agent id in numeric order: the JSON object sorts its keys as
+/// strings (1, 10, 11, ..., 2).
+std::vector<std::pair<std::string, const nlohmann::json*>> by_agent_id(const nlohmann::json& object) {
+  std::vector<std::pair<std::string, const nlohmann::json*>> entries;
+  for (const auto& [id, value] : object.items()) entries.emplace_back(id, &value);
+  std::sort(entries.begin(), entries.end(),
+            [](const auto& a, const auto& b) { return std::stol(a.first) < std::stol(b.first); });
+  return entries;
+}
+
 }  // namespace
 
 void print_summary(const nlohmann::json& summary, const std::filesystem::path& out) {
@@ -21,7 +35,8 @@ void print_summary(const nlohmann::json& summary, const std::filesystem::path& o
               summary["status"].get<std::string>().c_str(), summary["wall_seconds"].get<double>());
   std::printf("  %-6s %4s %14s %18s %12s %12s\n", "agent", "dof", "track_err_end", "track_err_max>10s",
               "detJJt(0)", "detJJt(end)");
-  for (const auto& [id, a] : summary["agents"].items()) {
+  for (const auto& [id, agent] : by_agent_id(summary["agents"])) {
+    const nlohmann::json& a = *agent;
     std::printf("  %-6s %4d %14s %18s %12s %12s\n", id.c_str(), a["dof"].get<int>(),
                 fixed(a["tracking_error_final"]).c_str(), fixed(a["tracking_error_max_after_10s"]).c_str(),
                 fixed(a["det_JJt_initial"]).c_str(), fixed(a["det_JJt_final"]).c_str());
@@ -43,7 +58,8 @@ void print_summary(const nlohmann::json& summary, const std::filesystem::path& o
                 l["invalid"].get<long>());
   }
   if (summary.contains("loop")) {
-    for (const auto& [id, loop] : summary["loop"].items()) {
+    for (const auto& [id, entry] : by_agent_id(summary["loop"])) {
+      const nlohmann::json& loop = *entry;
       std::printf("  agent %s loop: lateness p50 %.0f us, p99 %.0f us, max %.0f us, %ld deadline misses%s\n", id.c_str(),
                   loop["lateness_p50"].get<double>() * 1e6, loop["lateness_p99"].get<double>() * 1e6,
                   loop["lateness_max"].get<double>() * 1e6, loop["deadline_misses"].get<long>(),

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 #include <regex>
 
@@ -97,6 +98,29 @@ TEST(Cli, SimWritesOutputsAndPrintsSummary) {
   EXPECT_NE(r.output.find("paper-sim-delay25"), std::string::npos) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "summary.json"));
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "timeseries.csv"));
+}
+
+// summary.json keys its agents by id string (1, 10, 11, ..., 2); the printed table is in id order.
+TEST(Cli, SummaryListsAgentsInIdOrder) {
+  const test::TempDir dir;
+  const auto r = run_tasksync("sim " + scenario_path("fleet-ring-16.yaml") + " --set duration=0.05 --out " +
+                              dir.path().string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::istringstream lines(r.output);
+  std::vector<int> ids;
+  bool in_table = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  agent ", 0) == 0) {
+      in_table = true;
+    } else if (line.rfind("  pair ", 0) == 0) {
+      break;
+    } else if (in_table) {
+      ids.push_back(std::stoi(line));
+    }
+  }
+  std::vector<int> expected(16);
+  std::iota(expected.begin(), expected.end(), 1);
+  EXPECT_EQ(ids, expected) << r.output;
 }
 
 TEST(Cli, VersionNamesTheSourceTreesRevision) {
