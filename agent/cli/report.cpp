@@ -67,12 +67,24 @@ int report(const std::vector<std::string>& dirs) {
   return run_report_script(script_env ? script_env : report_script("tasksync_report.py"), dirs);
 }
 
+/// The options of `tasksync sweep-report`: those of agent/report/tasksync_sweep_report.py.
+struct SweepReportOptions {
+  std::string dir, x, facet;
+  std::vector<std::string> metrics, by;
+};
+
 /// `tasksync sweep-report DIR [options]`: a campaign's figures (agent/report/tasksync_sweep_report.py).
-int sweep_report(const std::vector<std::string>& args) {
-  if (args.empty()) throw ConfigError("sweep-report: expected a campaign directory");
-  if (!std::filesystem::exists(std::filesystem::path(args.front()) / "campaign.sqlite")) {
-    throw ConfigError(args.front() + ": expected a campaign directory with campaign.sqlite");
+int sweep_report(const SweepReportOptions& o) {
+  for (const char* file : {"campaign.sqlite", "plan.json"}) {  // the script reads both
+    if (!std::filesystem::exists(std::filesystem::path(o.dir) / file)) {
+      throw ConfigError(o.dir + ": expected a campaign directory with campaign.sqlite and plan.json");
+    }
   }
+  std::vector<std::string> args{o.dir};
+  for (const std::string& m : o.metrics) args.insert(args.end(), {"--metric", m});
+  if (!o.x.empty()) args.insert(args.end(), {"--x", o.x});
+  for (const std::string& b : o.by) args.insert(args.end(), {"--by", b});
+  if (!o.facet.empty()) args.insert(args.end(), {"--facet", o.facet});
   const char* script_env = std::getenv("TASKSYNC_SWEEP_REPORT_SCRIPT");
   return run_report_script(script_env ? script_env : report_script("tasksync_sweep_report.py"), args);
 }
@@ -89,8 +101,16 @@ void add_report_command(CLI::App& app, Commands& commands) {
 void add_sweep_report_command(CLI::App& app, Commands& commands) {
   CLI::App* swr = app.add_subcommand(
       "sweep-report", "figures and index.html of a campaign: DIR [--metric M]... [--x KEY] [--by KEY]... [--facet KEY]");
-  swr->prefix_command();  // everything after it is the script's (docs/campaigns.md#figures)
-  commands.push_back({swr, [swr] { return sweep_report(swr->remaining()); }});
+  // Declared here, not left to the script, so they may come before or after DIR (docs/campaigns.md#figures).
+  const auto o = std::make_shared<SweepReportOptions>();
+  swr->add_option("dir", o->dir, "campaign directory (campaign.sqlite, plan.json)")->required();
+  // One value each: `--metric M DIR` leaves DIR the positional.
+  swr->add_option("--metric", o->metrics, "metric column (repeatable; default all)")->allow_extra_args(false);
+  swr->add_option("--x", o->x, "varied key on the x axis (default: the first that varies)");
+  swr->add_option("--by", o->by, "varied key with one line per value (repeatable; default: the rest)")
+      ->allow_extra_args(false);
+  swr->add_option("--facet", o->facet, "varied key with one panel per value (default none)");
+  commands.push_back({swr, [o] { return sweep_report(*o); }});
 }
 
 }  // namespace tasksync::cli

@@ -291,6 +291,63 @@ TEST(Cli, LogLinesNameTimeProcessAndLevelAndLogLevelFiltersThem) {
   EXPECT_EQ(warn.output.find(" info: "), std::string::npos) << warn.output;
 }
 
+// Every form of docs/campaigns.md#figures reaches the script, options before or after DIR, and
+// writes the figures it names into DIR/report; the script's own refusals exit 2.
+TEST(Cli, SweepReportTakesEveryDocumentedForm) {
+  const test::TempDir dir;
+  dir.write("short.yaml", "extends: " + test::scenario_path("paper-sim-delay25.yaml") + "\nduration: 0.5\n");
+  const std::string campaign = dir.write("campaign.yaml", R"(scenario: short.yaml
+vary:
+  sync.Ks: [5, 10]
+  sync.law: [eq17, eq25]
+metrics: [max(pairs.sync_error_rms), mean(agents.tracking_error_final)]
+)");
+  const std::string out = (dir.path() / "out").string();
+  const auto swept = test::run_tasksync("sweep " + campaign + " --out " + out + " --jobs 2");
+  ASSERT_EQ(swept.status, 0) << swept.output;
+  const std::string rms = "max_pairs_sync_error_rms", tracking = "mean_agents_tracking_error_final";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> forms{
+      {out, {rms + "_vs_sync_Ks", rms + "_vs_lambda2", tracking + "_vs_sync_Ks", tracking + "_vs_lambda2"}},
+      {out + " --metric " + rms + " --x sync.law --by sync.Ks", {rms + "_vs_sync_law", rms + "_vs_lambda2"}},
+      {out + " --x sync.Ks --facet sync.law --metric " + rms + " --metric " + tracking,
+       {rms + "_vs_sync_Ks", rms + "_vs_lambda2", tracking + "_vs_sync_Ks", tracking + "_vs_lambda2"}},
+      {"--metric " + tracking + " --x sync.law " + out, {tracking + "_vs_sync_law", tracking + "_vs_lambda2"}},
+  };
+  const std::filesystem::path report = dir.path() / "out/report";
+  for (const auto& [args, figures] : forms) {
+    std::filesystem::remove_all(report);
+    const auto r = test::run_tasksync("sweep-report " + args);
+    ASSERT_EQ(r.status, 0) << args << "\n" << r.output;
+    EXPECT_TRUE(std::filesystem::exists(report / "index.html")) << args;
+    for (const std::string& figure : figures) {
+      for (const char* ext : {".png", ".svg"}) {
+        const auto file = report / (figure + ext);
+        ASSERT_TRUE(std::filesystem::exists(file)) << args << ": " << file;
+        EXPECT_GT(std::filesystem::file_size(file), 1000u) << file;
+      }
+    }
+    const auto files = std::distance(std::filesystem::directory_iterator(report), std::filesystem::directory_iterator());
+    EXPECT_EQ(files, static_cast<long>(2 * figures.size() + 1)) << args;  // no figure of another metric
+  }
+  const auto r = test::run_tasksync("sweep-report " + out + " --x sync.d");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("sync.d: expected a varied key"), std::string::npos) << r.output;
+}
+
+TEST(Cli, SweepReportRejectsWhatIsNotACampaign) {
+  const test::TempDir empty;
+  auto r = test::run_tasksync("sweep-report " + empty.path().string() + " --x sync.Ks");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(empty.path().string() + ": expected a campaign directory with campaign.sqlite"),
+            std::string::npos) << r.output;
+  r = test::run_tasksync("sweep-report --x sync.Ks");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("dir is required"), std::string::npos) << r.output;
+  r = test::run_tasksync("sweep-report " + empty.path().string() + " --colour red");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--colour"), std::string::npos) << r.output;
+}
+
 TEST(Cli, ReportRejectsADirectoryWithoutRunOutputs) {
   const test::TempDir empty;
   const auto r = test::run_tasksync("report " + empty.path().string());
