@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 #include <regex>
 
@@ -99,6 +100,29 @@ TEST(Cli, SimWritesOutputsAndPrintsSummary) {
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "timeseries.csv"));
 }
 
+// summary.json keys its agents by id string (1, 10, 11, ..., 2); the printed table is in id order.
+TEST(Cli, SummaryListsAgentsInIdOrder) {
+  const test::TempDir dir;
+  const auto r = run_tasksync("sim " + scenario_path("fleet-ring-16.yaml") + " --set duration=0.05 --out " +
+                              dir.path().string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::istringstream lines(r.output);
+  std::vector<int> ids;
+  bool in_table = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  agent ", 0) == 0) {
+      in_table = true;
+    } else if (line.rfind("  pair ", 0) == 0) {
+      break;
+    } else if (in_table) {
+      ids.push_back(std::stoi(line));
+    }
+  }
+  std::vector<int> expected(16);
+  std::iota(expected.begin(), expected.end(), 1);
+  EXPECT_EQ(ids, expected) << r.output;
+}
+
 TEST(Cli, VersionNamesTheSourceTreesRevision) {
   const std::string source = std::filesystem::path(TASKSYNC_SCENARIO_DIR).parent_path().parent_path().string();
   const auto git = test::run_command("git -C " + source + " rev-parse --short=12 HEAD 2>&1");
@@ -129,6 +153,25 @@ TEST(Cli, ResolvedScenarioRunsLikeTheOriginal) {
   ASSERT_EQ(run_tasksync("sim " + scenario_path("paper-sim-delay25.yaml") + " --set duration=0.5 --out " +
                          (dir.path() / "c").string()).status, 0);
   EXPECT_NE(a["scenario_sha256"], test::read_json(dir.path() / "c/summary.json")["scenario_sha256"]);
+}
+
+// `help [CMD]` prints what --help prints; an unknown CMD is bad input, named with the known ones.
+TEST(Cli, HelpPrintsTheHelpOfTasksyncOrOfOneCommand) {
+  const auto top = run_tasksync("help");
+  ASSERT_EQ(top.status, 0) << top.output;
+  EXPECT_EQ(top.output, run_tasksync("--help").output);
+  for (const char* command : {"sim", "run", "sweep-report", "help"}) {
+    EXPECT_NE(top.output.find("\n  " + std::string(command) + " "), std::string::npos) << command << top.output;
+  }
+  const auto sim = run_tasksync("help sim");
+  ASSERT_EQ(sim.status, 0) << sim.output;
+  EXPECT_NE(sim.output.find("--out TEXT"), std::string::npos) << sim.output;
+  EXPECT_NE(sim.output.find("--run-id TEXT"), std::string::npos) << sim.output;
+  EXPECT_EQ(sim.output, run_tasksync("sim --help").output);
+  const auto unknown = run_tasksync("help nosuch");
+  EXPECT_EQ(unknown.status, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("help nosuch: no such command"), std::string::npos) << unknown.output;
+  EXPECT_NE(unknown.output.find("sim, check, report, sweep, sweep-report, run"), std::string::npos) << unknown.output;
 }
 
 TEST(Cli, FailedRunExitsWithOne) {
@@ -246,6 +289,63 @@ TEST(Cli, LogLinesNameTimeProcessAndLevelAndLogLevelFiltersThem) {
                                        " --log-level warn");
   ASSERT_EQ(warn.status, 0) << warn.output;
   EXPECT_EQ(warn.output.find(" info: "), std::string::npos) << warn.output;
+}
+
+// Every form of docs/campaigns.md#figures reaches the script, options before or after DIR, and
+// writes the figures it names into DIR/report; the script's own refusals exit 2.
+TEST(Cli, SweepReportTakesEveryDocumentedForm) {
+  const test::TempDir dir;
+  dir.write("short.yaml", "extends: " + test::scenario_path("paper-sim-delay25.yaml") + "\nduration: 0.5\n");
+  const std::string campaign = dir.write("campaign.yaml", R"(scenario: short.yaml
+vary:
+  sync.Ks: [5, 10]
+  sync.law: [eq17, eq25]
+metrics: [max(pairs.sync_error_rms), mean(agents.tracking_error_final)]
+)");
+  const std::string out = (dir.path() / "out").string();
+  const auto swept = test::run_tasksync("sweep " + campaign + " --out " + out + " --jobs 2");
+  ASSERT_EQ(swept.status, 0) << swept.output;
+  const std::string rms = "max_pairs_sync_error_rms", tracking = "mean_agents_tracking_error_final";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> forms{
+      {out, {rms + "_vs_sync_Ks", rms + "_vs_lambda2", tracking + "_vs_sync_Ks", tracking + "_vs_lambda2"}},
+      {out + " --metric " + rms + " --x sync.law --by sync.Ks", {rms + "_vs_sync_law", rms + "_vs_lambda2"}},
+      {out + " --x sync.Ks --facet sync.law --metric " + rms + " --metric " + tracking,
+       {rms + "_vs_sync_Ks", rms + "_vs_lambda2", tracking + "_vs_sync_Ks", tracking + "_vs_lambda2"}},
+      {"--metric " + tracking + " --x sync.law " + out, {tracking + "_vs_sync_law", tracking + "_vs_lambda2"}},
+  };
+  const std::filesystem::path report = dir.path() / "out/report";
+  for (const auto& [args, figures] : forms) {
+    std::filesystem::remove_all(report);
+    const auto r = test::run_tasksync("sweep-report " + args);
+    ASSERT_EQ(r.status, 0) << args << "\n" << r.output;
+    EXPECT_TRUE(std::filesystem::exists(report / "index.html")) << args;
+    for (const std::string& figure : figures) {
+      for (const char* ext : {".png", ".svg"}) {
+        const auto file = report / (figure + ext);
+        ASSERT_TRUE(std::filesystem::exists(file)) << args << ": " << file;
+        EXPECT_GT(std::filesystem::file_size(file), 1000u) << file;
+      }
+    }
+    const auto files = std::distance(std::filesystem::directory_iterator(report), std::filesystem::directory_iterator());
+    EXPECT_EQ(files, static_cast<long>(2 * figures.size() + 1)) << args;  // no figure of another metric
+  }
+  const auto r = test::run_tasksync("sweep-report " + out + " --x sync.d");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("sync.d: expected a varied key"), std::string::npos) << r.output;
+}
+
+TEST(Cli, SweepReportRejectsWhatIsNotACampaign) {
+  const test::TempDir empty;
+  auto r = test::run_tasksync("sweep-report " + empty.path().string() + " --x sync.Ks");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(empty.path().string() + ": expected a campaign directory with campaign.sqlite"),
+            std::string::npos) << r.output;
+  r = test::run_tasksync("sweep-report --x sync.Ks");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("dir is required"), std::string::npos) << r.output;
+  r = test::run_tasksync("sweep-report " + empty.path().string() + " --colour red");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--colour"), std::string::npos) << r.output;
 }
 
 TEST(Cli, ReportRejectsADirectoryWithoutRunOutputs) {
