@@ -69,30 +69,30 @@ class Group {
   int ready_at_run = -1;  ///< the hook run in which READY arrived
   std::optional<std::int64_t> running_start_wall_ns;
   std::vector<StepTelemetry> steps;
-  std::optional<wire::AgentReport> report;
+  std::optional<wire::AgentReportMsg> report;
   std::vector<int> output_batches;  ///< samples in each output message of the agent
 
  private:
   void act() {
     ++runs;
     if (!neighbours_ && runs > connect_neighbours_after) connect_neighbours();
-    if (start_at_once && !start_sent_) publish_control(wire::RunControl::START, *start_at_once);
+    if (start_at_once && !start_sent_) publish_control(wire::RunControlMsg::START, *start_at_once);
     take_control();
     take_telemetry();
     if (stop_after >= 0 && !stop_sent_ && !steps.empty() && steps.back().step >= stop_after) {
-      publish_control(wire::RunControl::STOP, 0, "operator");
+      publish_control(wire::RunControlMsg::STOP, 0, "operator");
     }
     if (neighbours_) release_neighbours();
   }
 
-  void publish_control(wire::RunControl::Kind kind, std::int64_t start_wall_ns = 0, const std::string& reason = "") {
-    wire::RunControl m;
+  void publish_control(wire::RunControlMsg::Kind kind, std::int64_t start_wall_ns = 0, const std::string& reason = "") {
+    wire::RunControlMsg m;
     m.set_kind(kind);
     m.set_run_id("default");
     m.set_start_wall_ns(start_wall_ns);
     m.set_reason(reason);
     coordinator_->publish(Channel::kControl, 0, wire::encode_control(m));
-    (kind == wire::RunControl::STOP ? stop_sent_ : start_sent_) = true;
+    (kind == wire::RunControlMsg::STOP ? stop_sent_ : start_sent_) = true;
   }
 
   struct Messages final : transport::Sink {
@@ -104,13 +104,13 @@ class Group {
     Messages control;
     coordinator_->take(Channel::kStatus, control);
     for (const auto& bytes : control.got) {
-      wire::RunControl m;
+      wire::RunControlMsg m;
       ASSERT_TRUE(wire::decode_control(bytes, m));
-      if (m.kind() == wire::RunControl::READY && m.agent() == static_cast<std::uint32_t>(id_)) {
+      if (m.kind() == wire::RunControlMsg::READY && m.agent() == static_cast<std::uint32_t>(id_)) {
         ready_at_run = runs;
-        if (!start_sent_) publish_control(wire::RunControl::START, realtime_ns() + start_lead_ns);
+        if (!start_sent_) publish_control(wire::RunControlMsg::START, realtime_ns() + start_lead_ns);
       }
-      if (m.kind() == wire::RunControl::RUNNING) running_start_wall_ns = m.start_wall_ns();
+      if (m.kind() == wire::RunControlMsg::RUNNING) running_start_wall_ns = m.start_wall_ns();
     }
   }
 
@@ -121,10 +121,10 @@ class Group {
       ASSERT_TRUE(wire::parse_telemetry(bytes, codec_));
       if (codec_.telemetry.has_report()) {
         report = codec_.telemetry.report();
-        if (!stop_sent_) publish_control(wire::RunControl::STOP, 0, "ok");
+        if (!stop_sent_) publish_control(wire::RunControlMsg::STOP, 0, "ok");
         continue;
       }
-      for (const wire::StepTelemetry& m : codec_.telemetry.batch().steps()) {
+      for (const wire::StepTelemetryMsg& m : codec_.telemetry.batch().steps()) {
         StepTelemetry step;
         ASSERT_TRUE(wire::decode_step(m, s_, graph_, step));
         steps.push_back(step);
@@ -139,10 +139,10 @@ class Group {
       long step = -1;
       std::vector<int> batches;  ///< samples per message
       void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) override {
-        wire::OutputBatch m;
+        wire::OutputBatchMsg m;
         ASSERT_TRUE(m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())));
         batches.push_back(m.samples_size());
-        for (const wire::AgentOutput& sample : m.samples()) step = std::max(step, static_cast<long>(sample.step()));
+        for (const wire::AgentOutputMsg& sample : m.samples()) step = std::max(step, static_cast<long>(sample.step()));
       }
     } newest;
     const long due = std::min(agent_newest_, s_.steps());
@@ -287,7 +287,7 @@ TEST(AgentProcess, DrainTakesTheNeighboursLastSamples) {
   expect_steps_as_sim(group, f);
   ASSERT_TRUE(group.report.has_value());
   ASSERT_EQ(group.report->links_size(), 2);
-  for (const wire::LinkStats& link : group.report->links()) {
+  for (const wire::LinkStatsMsg& link : group.report->links()) {
     EXPECT_EQ(link.received(), static_cast<std::uint64_t>(f.s.steps() + 1)) << link.from();
     EXPECT_EQ(link.invalid(), 0u);
   }
@@ -332,15 +332,15 @@ TEST(AgentProcess, SilentNeighbourIsDroppedInRealTime) {
   AgentProcess agent(f.s, f.options, 0, *net);
   EXPECT_EQ(agent.run(), 0) << agent.report().error();
   ASSERT_TRUE(group.report.has_value());
-  const wire::LinkStats& from_2 = group.report->links(0);
+  const wire::LinkStatsMsg& from_2 = group.report->links(0);
   ASSERT_EQ(from_2.from(), 2u);
   ASSERT_GE(from_2.health().events_size(), 2);
-  const wire::LinkEvent& missed = from_2.health().events(0);
-  const wire::LinkEvent& dropped = from_2.health().events(1);
-  EXPECT_EQ(missed.kind(), wire::LinkEvent::DEADLINE_MISSED);
+  const wire::LinkEventMsg& missed = from_2.health().events(0);
+  const wire::LinkEventMsg& dropped = from_2.health().events(1);
+  EXPECT_EQ(missed.kind(), wire::LinkEventMsg::DEADLINE_MISSED);
   EXPECT_NEAR(missed.t(), 0.299 + f.s.failure.deadline, 1.5e-3);
-  EXPECT_EQ(dropped.kind(), wire::LinkEvent::DROPPED);
-  EXPECT_EQ(dropped.cause(), wire::LinkEvent::STALE);
+  EXPECT_EQ(dropped.kind(), wire::LinkEventMsg::DROPPED);
+  EXPECT_EQ(dropped.cause(), wire::LinkEventMsg::STALE);
   EXPECT_NEAR(dropped.t(), 0.299 + f.s.failure.drop_after, 1.5e-3);
   EXPECT_EQ(group.report->links(1).health().dropped(), 0u);  // agent 4 kept sending
   EXPECT_TRUE(group.report->has_loop());
@@ -361,7 +361,7 @@ TEST(AgentProcess, LatencyIsArrivalMinusPublish) {
     EXPECT_EQ(agent.run(), 0) << agent.report().error();
     ASSERT_TRUE(group.report.has_value());
     ASSERT_EQ(group.report->links_size(), 2);
-    for (const wire::LinkStats& link : group.report->links()) {
+    for (const wire::LinkStatsMsg& link : group.report->links()) {
       EXPECT_EQ(link.received(), static_cast<std::uint64_t>(f.s.steps() + 1)) << link.from();
       // DelayStatistics keeps the max exactly and quantiles to its bins' resolution.
       EXPECT_DOUBLE_EQ(link.latency_max(), kTransitNs * 1e-9) << link.from();
@@ -447,14 +447,14 @@ TEST(AgentProcess, RestartedLeaderOfAnOperatorRunFindsStartOverDds) {
   Fixture f("operator-target.yaml", {"duration=0.6"}, Clock::kRealtime);
   f.options.run_id = "operator_restart" + std::to_string(getpid());
   transport::DdsTransport coordinator(dds_options(f.options, {false, false, true, false}, {false, false, false, true}));
-  wire::RunControl start;
-  start.set_kind(wire::RunControl::START);
+  wire::RunControlMsg start;
+  start.set_kind(wire::RunControlMsg::START);
   start.set_run_id(f.options.run_id);
   const std::int64_t started_ns = realtime_ns() - 100'000'000;  // 0.1 s ago
   start.set_start_wall_ns(started_ns);
   coordinator.publish(Channel::kControl, wire::control_key(start), wire::encode_control(start));
-  wire::RunControl command;
-  command.set_kind(wire::RunControl::OPERATOR);
+  wire::RunControlMsg command;
+  command.set_kind(wire::RunControlMsg::OPERATOR);
   command.set_run_id(f.options.run_id);
   command.set_agent(static_cast<std::uint32_t>(f.s.agents[f.s.operator_spec.agent].id));
   command.mutable_command()->set_active(true);

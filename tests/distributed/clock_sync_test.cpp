@@ -130,8 +130,10 @@ class Responder final : public transport::Sink {
   ~Responder() override { thread_.join(); }
   void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override {
     const std::int64_t t2 = arrival_ns;
-    wire::RunControl m;
-    if (!wire::decode_control(bytes, m) || m.run_id() != run_id_ || m.kind() != wire::RunControl::CLOCK_PROBE) return;
+    wire::RunControlMsg m;
+    if (!wire::decode_control(bytes, m) || m.run_id() != run_id_ || m.kind() != wire::RunControlMsg::CLOCK_PROBE) {
+      return;
+    }
     if (m.agent() != id_) {
       ++probes_for_others;
       return;

@@ -22,10 +22,10 @@ using transport::Channel;
 /// throws, as a DDS write that fails does.
 class FailingControl final : public transport::Transport {
  public:
-  FailingControl(transport::Transport& inner, std::set<wire::RunControl::Kind> failing)
+  FailingControl(transport::Transport& inner, std::set<wire::RunControlMsg::Kind> failing)
       : inner_(inner), failing_(std::move(failing)) {}
   bool publish(Channel channel, std::uint32_t key, std::span<const std::uint8_t> bytes) override {
-    wire::RunControl m;
+    wire::RunControlMsg m;
     if (channel == Channel::kControl && wire::decode_control(bytes, m) && failing_.count(m.kind())) {
       throw std::runtime_error("DDS write on control failed: test");
     }
@@ -40,15 +40,15 @@ class FailingControl final : public transport::Transport {
 
  private:
   transport::Transport& inner_;
-  std::set<wire::RunControl::Kind> failing_;
+  std::set<wire::RunControlMsg::Kind> failing_;
 };
 
 /// The STOP messages seen, by reason.
 struct StopSink final : transport::Sink {
   std::vector<std::string> reasons;
   void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) override {
-    wire::RunControl m;
-    if (wire::decode_control(bytes, m) && m.kind() == wire::RunControl::STOP) reasons.push_back(m.reason());
+    wire::RunControlMsg m;
+    if (wire::decode_control(bytes, m) && m.kind() == wire::RunControlMsg::STOP) reasons.push_back(m.reason());
   }
 };
 
@@ -68,12 +68,12 @@ class CoordinatorTest : public ::testing::Test {
     ASSERT_GT(max_step_lead(s_, Pacing::kVirtual), wire::kStepsPerTelemetryBatch);
   }
 
-  void control(wire::RunControl::Kind kind, int agent_id) {
-    wire::RunControl m;
+  void control(wire::RunControlMsg::Kind kind, int agent_id) {
+    wire::RunControlMsg m;
     m.set_kind(kind);
     m.set_run_id(options_.run_id);
     m.set_agent(static_cast<std::uint32_t>(agent_id));
-    if (kind == wire::RunControl::RUNNING) m.set_start_wall_ns(1'000'000'000);
+    if (kind == wire::RunControlMsg::RUNNING) m.set_start_wall_ns(1'000'000'000);
     agents_net_->publish(Channel::kStatus, static_cast<std::uint32_t>(agent_id), wire::encode_control(m));
   }
   /// Every agent's telemetry of every step (its first step, repeated), a batch of each agent in
@@ -98,7 +98,7 @@ class CoordinatorTest : public ::testing::Test {
       }
     }
     for (const StepTelemetry& step : first) {
-      wire::AgentReport report;
+      wire::AgentReportMsg report;
       report.set_agent(static_cast<std::uint32_t>(step.agent));
       report.set_ok(true);
       agents_net_->publish(Channel::kTelemetry, report.agent(), wire::encode_report(report, codec));
@@ -122,7 +122,7 @@ class CoordinatorTest : public ::testing::Test {
 };
 
 TEST_F(CoordinatorTest, ARestartedCoordinatorResumesAndPrintsTheRestartWarning) {
-  control(wire::RunControl::RUNNING, 2);
+  control(wire::RunControlMsg::RUNNING, 2);
   whole_run();
   std::string err;
   EXPECT_EQ(run(*coordinator_net_, err), 0) << err;
@@ -139,9 +139,9 @@ TEST_F(CoordinatorTest, ARestartedCoordinatorResumesAndPrintsTheRestartWarning) 
 }
 
 TEST_F(CoordinatorTest, AStopThatCannotBeSentFailsTheRunAndTheSummaryIsStillWritten) {
-  control(wire::RunControl::RUNNING, 1);
+  control(wire::RunControlMsg::RUNNING, 1);
   whole_run();
-  FailingControl net(*coordinator_net_, {wire::RunControl::STOP});
+  FailingControl net(*coordinator_net_, {wire::RunControlMsg::STOP});
   std::string err;
   EXPECT_EQ(run(net, err), 1);
   const nlohmann::json s = summary();
@@ -153,9 +153,9 @@ TEST_F(CoordinatorTest, AStopThatCannotBeSentFailsTheRunAndTheSummaryIsStillWrit
 }
 
 TEST_F(CoordinatorTest, AStartThatCannotBeSentFailsTheRunAndNamesBothErrors) {
-  for (const AgentSpec& a : s_.agents) control(wire::RunControl::READY, a.id);
-  FailingControl net(*coordinator_net_, {wire::RunControl::CLOCK_PROBE, wire::RunControl::START,
-                                         wire::RunControl::STOP});
+  for (const AgentSpec& a : s_.agents) control(wire::RunControlMsg::READY, a.id);
+  FailingControl net(*coordinator_net_, {wire::RunControlMsg::CLOCK_PROBE, wire::RunControlMsg::START,
+                                         wire::RunControlMsg::STOP});
   std::string err;
   EXPECT_EQ(run(net, err), 1);
   const nlohmann::json s = summary();
@@ -167,7 +167,7 @@ TEST_F(CoordinatorTest, AStartThatCannotBeSentFailsTheRunAndNamesBothErrors) {
 }
 
 TEST_F(CoordinatorTest, AgentsNotReadyInTimeFailTheRunAndAreNamed) {
-  control(wire::RunControl::READY, 3);
+  control(wire::RunControlMsg::READY, 3);
   options_.timeout = std::chrono::seconds(0);
   std::string err;
   EXPECT_EQ(run(*coordinator_net_, err), 1);

@@ -27,13 +27,13 @@ std::vector<std::uint8_t> bytes_of(const google::protobuf::MessageLite& message)
   return {s.begin(), s.end()};
 }
 
-/// Samples as the wire carries them: one OutputBatch.
-std::vector<std::uint8_t> batch_of(std::initializer_list<wire::AgentOutput> samples) {
-  wire::OutputBatch batch;
-  for (const wire::AgentOutput& m : samples) *batch.add_samples() = m;
+/// Samples as the wire carries them: one OutputBatchMsg.
+std::vector<std::uint8_t> batch_of(std::initializer_list<wire::AgentOutputMsg> samples) {
+  wire::OutputBatchMsg batch;
+  for (const wire::AgentOutputMsg& m : samples) *batch.add_samples() = m;
   return bytes_of(batch);
 }
-std::vector<std::uint8_t> bytes_of(const wire::AgentOutput& sample) { return batch_of({sample}); }
+std::vector<std::uint8_t> bytes_of(const wire::AgentOutputMsg& sample) { return batch_of({sample}); }
 
 /// Agent 1 of the paper's ring receives from agents 2 and 4; agent 3 is no neighbour of it.
 class OutputValidation : public ::testing::Test {
@@ -45,8 +45,8 @@ class OutputValidation : public ::testing::Test {
         validator_(scenario_, node_, nullptr) {}  // the log has its own test
 
   /// A valid output of `sender` at `step`, as a message to alter before encoding.
-  wire::AgentOutput output(std::uint32_t sender, long step) const {
-    wire::AgentOutput m;
+  wire::AgentOutputMsg output(std::uint32_t sender, long step) const {
+    wire::AgentOutputMsg m;
     m.set_sender(sender);
     m.set_step(static_cast<std::uint64_t>(step));
     m.set_send_time(step * scenario_.dt);
@@ -125,19 +125,19 @@ TEST_F(OutputValidation, RejectsUnknownSendersAndNonNeighboursWithoutALink) {
 
 TEST_F(OutputValidation, CapsTheSizeBeforeParsing) {
   // The longest encoding of every field fits the cap with room to spare.
-  wire::AgentOutput longest = output(2, 0);
+  wire::AgentOutputMsg longest = output(2, 0);
   longest.set_sender(std::numeric_limits<std::uint32_t>::max());
   longest.set_step(std::numeric_limits<std::uint64_t>::max());
   longest.set_send_time(1.0);  // 0.0 is the default, which proto3 does not encode
   longest.set_wall_send_ns(-1);
   for (int i = 0; i < kMaxIncomingLinks; ++i) longest.add_hears(std::numeric_limits<std::uint32_t>::max());
   EXPECT_EQ(bytes_of(longest).size(), wire::max_batch_bytes(2, false, 1));
-  wire::OutputBatch full;
+  wire::OutputBatchMsg full;
   for (long k = 0; k < kMaxOutputBatch; ++k) *full.add_samples() = longest;
   EXPECT_EQ(bytes_of(full).size(), wire::max_batch_bytes(2, false, kMaxOutputBatch));
   EXPECT_EQ(validator_.size_cap(), wire::max_batch_bytes(2, false, kMaxOutputBatch) + 64);
 
-  wire::AgentOutput big = output(2, 0);
+  wire::AgentOutputMsg big = output(2, 0);
   for (int i = 0; i < 400; ++i) big.add_r(0.0);  // would parse (and fail the dimension)
   EXPECT_EQ(verdict(2, bytes_of(big)), "oversized");
   std::vector<std::uint8_t> padded = bytes_of(output(2, 0));
@@ -153,14 +153,14 @@ TEST_F(OutputValidation, RejectsGarbageAndTruncations) {
   truncated.resize(truncated.size() - 3);
   EXPECT_EQ(verdict(2, truncated), "malformed");
   EXPECT_EQ(verdict(2, {}), "malformed");  // parses, as a batch of no samples
-  EXPECT_EQ(verdict(2, batch_of({wire::AgentOutput()})), "sender_mismatch");  // one sample, all defaults
+  EXPECT_EQ(verdict(2, batch_of({wire::AgentOutputMsg()})), "sender_mismatch");  // one sample, all defaults
   EXPECT_EQ(rejected(0)[SampleReject::kMalformed], 3);
 }
 
 // A batch is checked sample by sample, in order: the good ones are filed, each bad one is
 // counted; a batch longer than any sender sends is dropped whole.
 TEST_F(OutputValidation, ChecksEverySampleOfABatch) {
-  wire::AgentOutput bad = output(2, 3);
+  wire::AgentOutputMsg bad = output(2, 3);
   bad.set_r(0, std::numeric_limits<double>::quiet_NaN());
   const wire::OutputVerdict v =
       check(2, batch_of({output(2, 1), output(2, 2), bad, output(2, 2), output(4, 4), output(2, 5)}));
@@ -174,7 +174,7 @@ TEST_F(OutputValidation, ChecksEverySampleOfABatch) {
   EXPECT_EQ(rejected(0)[SampleReject::kStaleStep], 1);
   EXPECT_EQ(rejected(0)[SampleReject::kSenderMismatch], 1);
 
-  wire::OutputBatch too_long;
+  wire::OutputBatchMsg too_long;
   for (long k = 0; k <= kMaxOutputBatch; ++k) *too_long.add_samples() = output(2, 6 + k);
   EXPECT_EQ(verdict(2, bytes_of(too_long)), "malformed");
   EXPECT_EQ(node_.links()[0].newest_step(), 5);
@@ -186,7 +186,7 @@ TEST_F(OutputValidation, RejectsASenderOtherThanTheKey) {
 }
 
 TEST_F(OutputValidation, RejectsTheWrongDimension) {
-  wire::AgentOutput m = output(2, 0);
+  wire::AgentOutputMsg m = output(2, 0);
   m.add_r(0.0);
   EXPECT_EQ(verdict(2, bytes_of(m)), "wrong_dimension");
   m = output(2, 0);
@@ -196,7 +196,7 @@ TEST_F(OutputValidation, RejectsTheWrongDimension) {
 
 TEST_F(OutputValidation, RejectsNonFiniteValues) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  wire::AgentOutput m = output(2, 0);
+  wire::AgentOutputMsg m = output(2, 0);
   m.set_r(1, nan);
   EXPECT_EQ(verdict(2, bytes_of(m)), "non_finite");
   m = output(2, 0);
@@ -212,7 +212,7 @@ TEST_F(OutputValidation, RejectsNonFiniteValues) {
 
 TEST_F(OutputValidation, RejectsValuesBeyondTheDefaultBound) {
   ASSERT_EQ(scenario_.wire_max_abs_value, 1e3);
-  wire::AgentOutput m = output(2, 0);
+  wire::AgentOutputMsg m = output(2, 0);
   m.set_r(0, 1e3);  // the bound itself is allowed
   EXPECT_EQ(verdict(2, bytes_of(m)), "accepted");
   m = output(2, 1);
@@ -227,7 +227,7 @@ class OutputValidationTightBound : public OutputValidation {
 
 TEST_F(OutputValidationTightBound, TheBoundComesFromTheScenario) {
   EXPECT_EQ(scenario_.wire_max_abs_value, 2.0);
-  wire::AgentOutput m = output(2, 0);
+  wire::AgentOutputMsg m = output(2, 0);
   m.set_r(0, 2.5);
   EXPECT_EQ(verdict(2, bytes_of(m)), "out_of_bound");
   m.set_r(0, -2.0);
@@ -235,7 +235,7 @@ TEST_F(OutputValidationTightBound, TheBoundComesFromTheScenario) {
 }
 
 TEST_F(OutputValidation, RejectsAReferenceTheScenarioDoesNotShare) {
-  wire::AgentOutput m = output(2, 0);
+  wire::AgentOutputMsg m = output(2, 0);
   for (double v : {0.1, -0.2, 1.0, 0.0}) m.add_reference(v);
   EXPECT_EQ(verdict(2, bytes_of(m)), "wrong_dimension");
 }
@@ -244,8 +244,8 @@ TEST_F(OutputValidation, RejectsAReferenceTheScenarioDoesNotShare) {
 class OutputValidationSharedReference : public OutputValidation {
  protected:
   OutputValidationSharedReference() : OutputValidation({}, "operator-target.yaml") {}
-  wire::AgentOutput output_with(std::uint32_t sender, long step, std::initializer_list<double> reference) const {
-    wire::AgentOutput m = output(sender, step);
+  wire::AgentOutputMsg output_with(std::uint32_t sender, long step, std::initializer_list<double> reference) const {
+    wire::AgentOutputMsg m = output(sender, step);
     for (double v : reference) m.add_reference(v);
     return m;
   }
@@ -257,7 +257,7 @@ TEST_F(OutputValidationSharedReference, AcceptsAReferenceOfMPlusTwoAndItReachesT
   ASSERT_EQ(validator_.accepted().size(), 1u);
   EXPECT_TRUE(test::matrices_near(validator_.accepted()[0].sample.reference, Eigen::Vector4d(0.1, -0.2, 1.0, 0.0), 0.0));
   // The cap counts the reference: its longest encoding is 2 + 8 (m + 2) bytes more.
-  wire::AgentOutput longest = output_with(2, 0, {0.1, -0.2, 1.0, 0.0});
+  wire::AgentOutputMsg longest = output_with(2, 0, {0.1, -0.2, 1.0, 0.0});
   longest.set_sender(std::numeric_limits<std::uint32_t>::max());
   longest.set_step(std::numeric_limits<std::uint64_t>::max());
   longest.set_send_time(1.0);
@@ -288,7 +288,7 @@ TEST_F(OutputValidationSharedReference, DropsAMissingWrongSizedNonFiniteOrOutOfR
 }
 
 TEST_F(OutputValidation, RejectsWallStampsThatAreNoRealtimeClock) {
-  wire::AgentOutput m = output(2, 0);
+  wire::AgentOutputMsg m = output(2, 0);
   m.set_wall_send_ns(0);
   EXPECT_EQ(verdict(2, bytes_of(m)), "bad_wall_stamp");
   m.set_wall_send_ns(std::numeric_limits<std::int64_t>::min());  // now - stamp would overflow
@@ -300,7 +300,7 @@ TEST_F(OutputValidation, RejectsStepsPastTheRunOrOutOfReach) {
   EXPECT_EQ(verdict(2, bytes_of(output(2, lead + 1)), 0), "step_out_of_range");
   EXPECT_EQ(verdict(2, bytes_of(output(2, lead + 1)), 1), "accepted");
   EXPECT_EQ(verdict(2, bytes_of(output(2, scenario_.steps() + 1)), scenario_.steps()), "step_out_of_range");
-  wire::AgentOutput m = output(2, 0);
+  wire::AgentOutputMsg m = output(2, 0);
   m.set_step(std::numeric_limits<std::uint64_t>::max());
   EXPECT_EQ(verdict(2, bytes_of(m), scenario_.steps()), "step_out_of_range");
   // A far-future step was not accepted, so the genuine next sample still is.
@@ -318,7 +318,7 @@ TEST_F(OutputValidation, RejectsReplayedAndOldSteps) {
 
 TEST_F(OutputValidation, RejectsOldSendTimesAndTimesThatAreNotTheStep) {
   ASSERT_EQ(verdict(2, bytes_of(output(2, 5)), 5), "accepted");
-  wire::AgentOutput m = output(2, 6);
+  wire::AgentOutputMsg m = output(2, 6);
   m.set_send_time(4 * scenario_.dt);  // newer step, older send time
   EXPECT_EQ(verdict(2, bytes_of(m), 6), "stale_send_time");
   m.set_send_time(5 * scenario_.dt);
@@ -386,7 +386,7 @@ TEST(RejectCounts, RoundTripThroughAReport) {
   RejectCounts<SampleReject> counts;
   counts.add(SampleReject::kStaleStep, 3);
   counts.add(SampleReject::kOversized);
-  wire::LinkStats stats;
+  wire::LinkStatsMsg stats;
   wire::put_counts(counts, *stats.mutable_invalid_by_reason());
   EXPECT_EQ(stats.invalid_by_reason().size(), RejectCounts<SampleReject>::kReasons);
   (*stats.mutable_invalid_by_reason())["from_a_newer_version"] = 7;  // ignored
@@ -418,8 +418,8 @@ class ControlValidation : public ::testing::Test {
  protected:
   ControlValidation() : scenario_(load_scenario(test::scenario_path("paper-sim-delay25.yaml"))) {}
 
-  static wire::RunControl message(wire::RunControl::Kind kind, std::uint32_t agent = 0) {
-    wire::RunControl m;
+  static wire::RunControlMsg message(wire::RunControlMsg::Kind kind, std::uint32_t agent = 0) {
+    wire::RunControlMsg m;
     m.set_kind(kind);
     m.set_agent(agent);
     m.set_run_id("r1");
@@ -427,7 +427,7 @@ class ControlValidation : public ::testing::Test {
   }
   std::string verdict(std::uint32_t key, const std::vector<std::uint8_t>& bytes, bool realtime = false) {
     wire::ControlValidator validator(scenario_, "r1", realtime, nullptr);
-    wire::RunControl out;
+    wire::RunControlMsg out;
     if (validator.check(key, bytes, out)) return "accepted";
     for (std::size_t i = 0; i < RejectCounts<ControlReject>::kReasons; ++i) {
       if (validator.rejected()[static_cast<ControlReject>(i)] == 1) return to_string(static_cast<ControlReject>(i));
@@ -439,19 +439,19 @@ class ControlValidation : public ::testing::Test {
 };
 
 TEST_F(ControlValidation, AcceptsTheRunProtocol) {
-  EXPECT_EQ(verdict(2, bytes_of(message(wire::RunControl::READY, 2))), "accepted");
-  wire::RunControl start = message(wire::RunControl::START);
+  EXPECT_EQ(verdict(2, bytes_of(message(wire::RunControlMsg::READY, 2))), "accepted");
+  wire::RunControlMsg start = message(wire::RunControlMsg::START);
   EXPECT_EQ(verdict(0, bytes_of(start)), "accepted");  // virtual clock: no start time
   start.set_start_wall_ns(kWall);
   EXPECT_EQ(verdict(0, bytes_of(start), true), "accepted");
-  wire::RunControl stop = message(wire::RunControl::STOP);
+  wire::RunControlMsg stop = message(wire::RunControlMsg::STOP);
   stop.set_reason("ok");
   EXPECT_EQ(verdict(0, bytes_of(stop)), "accepted");
-  wire::RunControl probe = message(wire::RunControl::CLOCK_PROBE, 3);
+  wire::RunControlMsg probe = message(wire::RunControlMsg::CLOCK_PROBE, 3);
   probe.set_probe_seq(1);
   probe.set_probe_t1_ns(kWall);
   EXPECT_EQ(verdict(0, bytes_of(probe)), "accepted");
-  wire::RunControl reply = message(wire::RunControl::CLOCK_REPLY, 3);
+  wire::RunControlMsg reply = message(wire::RunControlMsg::CLOCK_REPLY, 3);
   reply.set_probe_t1_ns(kWall);
   reply.set_probe_t2_ns(kWall + 10);
   reply.set_probe_t3_ns(kWall + 20);
@@ -459,7 +459,7 @@ TEST_F(ControlValidation, AcceptsTheRunProtocol) {
 }
 
 TEST_F(ControlValidation, RejectsOversizedAndMalformedMessages) {
-  wire::RunControl stop = message(wire::RunControl::STOP);
+  wire::RunControlMsg stop = message(wire::RunControlMsg::STOP);
   stop.set_reason(std::string(wire::kControlSizeCap, 'x'));
   EXPECT_EQ(verdict(0, bytes_of(stop)), "oversized");
   EXPECT_EQ(verdict(0, {0x08}), "malformed");  // a tag without its value
@@ -470,7 +470,7 @@ TEST_F(ControlValidation, RejectsUnknownKindsAndOtherRuns) {
   EXPECT_EQ(verdict(0, {}), "unknown_kind");  // KIND_UNSPECIFIED
   // kind 42, run id "r1": proto3 keeps unknown enum values
   EXPECT_EQ(verdict(0, {0x08, 42, 0x1a, 2, 'r', '1'}), "unknown_kind");
-  wire::RunControl m = message(wire::RunControl::STOP);
+  wire::RunControlMsg m = message(wire::RunControlMsg::STOP);
   m.set_run_id("another-run");
   EXPECT_EQ(verdict(0, bytes_of(m)), "wrong_run");
   m.set_run_id("\xff\xfe");  // not UTF-8: a bytes field, so no Protobuf log line, just another run
@@ -478,29 +478,29 @@ TEST_F(ControlValidation, RejectsUnknownKindsAndOtherRuns) {
 }
 
 TEST_F(ControlValidation, RejectsWrongSenders) {
-  EXPECT_EQ(verdict(3, bytes_of(message(wire::RunControl::START))), "wrong_sender");  // an agent starting
-  EXPECT_EQ(verdict(2, bytes_of(message(wire::RunControl::STOP))), "wrong_sender");
-  EXPECT_EQ(verdict(0, bytes_of(message(wire::RunControl::READY, 0))), "wrong_sender");
-  EXPECT_EQ(verdict(9, bytes_of(message(wire::RunControl::READY, 9))), "unknown_sender");
-  EXPECT_EQ(verdict(2, bytes_of(message(wire::RunControl::READY, 3))), "sender_mismatch");
+  EXPECT_EQ(verdict(3, bytes_of(message(wire::RunControlMsg::START))), "wrong_sender");  // an agent starting
+  EXPECT_EQ(verdict(2, bytes_of(message(wire::RunControlMsg::STOP))), "wrong_sender");
+  EXPECT_EQ(verdict(0, bytes_of(message(wire::RunControlMsg::READY, 0))), "wrong_sender");
+  EXPECT_EQ(verdict(9, bytes_of(message(wire::RunControlMsg::READY, 9))), "unknown_sender");
+  EXPECT_EQ(verdict(2, bytes_of(message(wire::RunControlMsg::READY, 3))), "sender_mismatch");
 }
 
 TEST_F(ControlValidation, RejectsBadFields) {
-  EXPECT_EQ(verdict(0, bytes_of(message(wire::RunControl::START)), true), "bad_field");  // no t = 0
-  wire::RunControl m = message(wire::RunControl::START);
+  EXPECT_EQ(verdict(0, bytes_of(message(wire::RunControlMsg::START)), true), "bad_field");  // no t = 0
+  wire::RunControlMsg m = message(wire::RunControlMsg::START);
   m.set_start_wall_ns(-5);
   EXPECT_EQ(verdict(0, bytes_of(m)), "bad_field");
-  EXPECT_EQ(verdict(0, bytes_of(message(wire::RunControl::STOP, 2))), "bad_field");
-  m = message(wire::RunControl::STOP);
+  EXPECT_EQ(verdict(0, bytes_of(message(wire::RunControlMsg::STOP, 2))), "bad_field");
+  m = message(wire::RunControlMsg::STOP);
   m.set_reason("ok\x1b[2J");  // a terminal escape, for the agents' logs
   EXPECT_EQ(verdict(0, bytes_of(m)), "bad_field");
-  m = message(wire::RunControl::READY, 2);
+  m = message(wire::RunControlMsg::READY, 2);
   m.set_start_wall_ns(kWall);
   EXPECT_EQ(verdict(2, bytes_of(m)), "bad_field");
-  m = message(wire::RunControl::CLOCK_PROBE, 9);  // to no agent
+  m = message(wire::RunControlMsg::CLOCK_PROBE, 9);  // to no agent
   m.set_probe_t1_ns(kWall);
   EXPECT_EQ(verdict(0, bytes_of(m)), "bad_field");
-  m = message(wire::RunControl::CLOCK_REPLY, 2);
+  m = message(wire::RunControlMsg::CLOCK_REPLY, 2);
   m.set_probe_t1_ns(kWall);
   m.set_probe_t2_ns(std::numeric_limits<std::int64_t>::min());  // t2 - t1 would overflow
   m.set_probe_t3_ns(kWall);
@@ -512,7 +512,7 @@ TEST_F(ControlValidation, RejectsBadFields) {
 // the leader's id: an instance of their own on the control topic, apart from START's key 0.
 TEST_F(ControlValidation, OperatorCommandsAreKeyedByTheirLeader) {
   scenario_ = load_scenario(test::scenario_path("operator-target.yaml"));
-  wire::RunControl m = message(wire::RunControl::OPERATOR, 1);
+  wire::RunControlMsg m = message(wire::RunControlMsg::OPERATOR, 1);
   m.mutable_command()->set_active(true);
   m.mutable_command()->add_target(1.3);
   m.mutable_command()->add_target(0.95);
@@ -522,7 +522,7 @@ TEST_F(ControlValidation, OperatorCommandsAreKeyedByTheirLeader) {
   EXPECT_EQ(verdict(2, bytes_of(m)), "wrong_sender");
   m.set_agent(2);  // addressed to a follower, under its key
   EXPECT_EQ(verdict(2, bytes_of(m)), "bad_field");
-  EXPECT_EQ(wire::control_key(message(wire::RunControl::START)), 0u);
+  EXPECT_EQ(wire::control_key(message(wire::RunControlMsg::START)), 0u);
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ class RunSummaryTest : public ::testing::Test {
     end_.clocks.resize(s_.agents.size());
     end_.gaps.resize(s_.agents.size());
   }
-  wire::AgentReport& report(int index) {
+  wire::AgentReportMsg& report(int index) {
     reports_[index].emplace();
     reports_[index]->set_agent(static_cast<std::uint32_t>(s_.agents[index].id));
     reports_[index]->set_ok(true);
@@ -36,8 +36,8 @@ class RunSummaryTest : public ::testing::Test {
 };
 
 TEST_F(RunSummaryTest, LinksCarryTheReceiversAccountAndTheSendersCount) {
-  wire::AgentReport& two = report(1);  // agent 2 receives 1->2
-  wire::LinkStats* stats = two.add_links();
+  wire::AgentReportMsg& two = report(1);  // agent 2 receives 1->2
+  wire::LinkStatsMsg* stats = two.add_links();
   stats->set_from(1);
   stats->set_to(2);
   stats->set_received(990);
@@ -88,7 +88,7 @@ TEST_F(RunSummaryTest, GapsUnsentTelemetryAndTheLoopAreReported) {
   end_.status = "failed";
   end_.error = "agent 3 sent no final report";
   end_.gaps[2] = {{8.0, 9.5}, {12.0, 12.0}};
-  wire::AgentReport& one = report(0);
+  wire::AgentReportMsg& one = report(0);
   one.set_telemetry_unsent(7);
   one.mutable_loop()->set_steps(20001);
   one.mutable_loop()->set_deadline_misses(3);

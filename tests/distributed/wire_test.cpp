@@ -36,14 +36,14 @@ TEST(Wire, TelemetryRoundTripChecksTheScenario) {
   EXPECT_EQ(back.step, 1);
   EXPECT_TRUE(test::matrices_near(back.q, step.q, 0.0));
   EXPECT_TRUE(test::matrices_near(back.theta_hat, step.theta_hat, 0.0));
-  wire::StepTelemetry wrong = receiver.telemetry.batch().steps(0);
+  wire::StepTelemetryMsg wrong = receiver.telemetry.batch().steps(0);
   wrong.set_agent(2);  // agent 2 has two joints, not three
   EXPECT_FALSE(wire::decode_step(wrong, s, graph, back));
   wrong.set_agent(1);
   wrong.set_step(s.steps() + 1);  // beyond the run
   EXPECT_FALSE(wire::decode_step(wrong, s, graph, back));
   wrong.set_step(1);
-  wrong.set_status(static_cast<wire::StepStatus>(7));  // no status this build knows
+  wrong.set_status(static_cast<wire::StepStatusMsg>(7));  // no status this build knows
   EXPECT_FALSE(wire::decode_step(wrong, s, graph, back));
   wrong.set_status(wire::STEP_SINGULAR);
   ASSERT_TRUE(wire::decode_step(wrong, s, graph, back));
@@ -77,10 +77,10 @@ TEST(Wire, LinkStatisticsRoundTrip) {
                      {LinkEvent::Kind::kReadmitted, 3.0, DropCause::kNone}};
   r.dds = LinkResult::Dds{7, 8, 9};
 
-  wire::LinkStats stats;
+  wire::LinkStatsMsg stats;
   wire::put_link(r, stats);
   EXPECT_EQ(stats.invalid(), 5u);
-  const LinkResult back = wire::get_link(wire::LinkStats(stats));
+  const LinkResult back = wire::get_link(wire::LinkStatsMsg(stats));
   EXPECT_EQ(back.sent, 0);
   EXPECT_EQ(back.received, 17);
   EXPECT_EQ(back.late_dropped, 3);
@@ -115,19 +115,19 @@ TEST(Wire, LinkStatisticsRoundTrip) {
   EXPECT_EQ(back.dds->arrivals_overflowed, 9);
 
   // An event of a kind or cause this build does not know is left out, not cast.
-  stats.mutable_health()->mutable_events(0)->set_kind(static_cast<wire::LinkEvent::Kind>(9));
-  stats.mutable_health()->mutable_events(1)->set_cause(static_cast<wire::LinkEvent::Cause>(-1));
+  stats.mutable_health()->mutable_events(0)->set_kind(static_cast<wire::LinkEventMsg::Kind>(9));
+  stats.mutable_health()->mutable_events(1)->set_cause(static_cast<wire::LinkEventMsg::Cause>(-1));
   EXPECT_EQ(wire::get_link(stats).health.events.size(), 1u);
 }
 
 TEST(Wire, ControlRoundTrip) {
-  wire::RunControl start;
-  start.set_kind(wire::RunControl::START);
+  wire::RunControlMsg start;
+  start.set_kind(wire::RunControlMsg::START);
   start.set_run_id("abc");
   start.set_start_wall_ns(99);
-  wire::RunControl back;
+  wire::RunControlMsg back;
   ASSERT_TRUE(wire::decode_control(wire::encode_control(start), back));
-  EXPECT_EQ(back.kind(), wire::RunControl::START);
+  EXPECT_EQ(back.kind(), wire::RunControlMsg::START);
   EXPECT_EQ(back.start_wall_ns(), 99);
   EXPECT_FALSE(wire::decode_control({}, back));  // no kind
 }

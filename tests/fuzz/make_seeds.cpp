@@ -29,16 +29,16 @@ std::vector<std::uint8_t> bytes_of(const google::protobuf::MessageLite& message)
   return {s.begin(), s.end()};
 }
 
-/// Outputs as the wire carries them: one OutputBatch (a lone sample is a batch of one).
-std::vector<std::uint8_t> batch_of(const std::vector<wire::AgentOutput>& samples) {
-  wire::OutputBatch batch;
-  for (const wire::AgentOutput& m : samples) *batch.add_samples() = m;
+/// Outputs as the wire carries them: one OutputBatchMsg (a lone sample is a batch of one).
+std::vector<std::uint8_t> batch_of(const std::vector<wire::AgentOutputMsg>& samples) {
+  wire::OutputBatchMsg batch;
+  for (const wire::AgentOutputMsg& m : samples) *batch.add_samples() = m;
   return bytes_of(batch);
 }
-std::vector<std::uint8_t> bytes_of(const wire::AgentOutput& sample) { return batch_of({sample}); }
+std::vector<std::uint8_t> bytes_of(const wire::AgentOutputMsg& sample) { return batch_of({sample}); }
 
-wire::AgentOutput output(const Scenario& s, std::uint32_t sender, long step) {
-  wire::AgentOutput m;
+wire::AgentOutputMsg output(const Scenario& s, std::uint32_t sender, long step) {
+  wire::AgentOutputMsg m;
   m.set_sender(sender);
   m.set_step(static_cast<std::uint64_t>(step));
   m.set_send_time(step * s.dt);
@@ -50,8 +50,8 @@ wire::AgentOutput output(const Scenario& s, std::uint32_t sender, long step) {
   return m;
 }
 
-wire::RunControl control(wire::RunControl::Kind kind, std::uint32_t agent) {
-  wire::RunControl m;
+wire::RunControlMsg control(wire::RunControlMsg::Kind kind, std::uint32_t agent) {
+  wire::RunControlMsg m;
   m.set_kind(kind);
   m.set_agent(agent);
   m.set_run_id(fuzz::kRunId);
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
   valid_steps(bad, s, 0, 0, 5);
   fuzz::append(bad, Op::kOutput, 2, bytes_of(output(s, 2, 4)));  // replay
   fuzz::append(bad, Op::kOutput, 2, bytes_of(output(s, 2, 2)));  // older step
-  wire::AgentOutput m = output(s, 2, 6);
+  wire::AgentOutputMsg m = output(s, 2, 6);
   m.set_send_time(3 * s.dt);  // newer step, older send time
   fuzz::append(bad, Op::kOutput, 2, bytes_of(m));
   m = output(s, 4, 5);
@@ -155,37 +155,37 @@ int main(int argc, char** argv) {
                    batch_of({output(s, sender, k), output(s, sender, k + 1), output(s, sender, k + 2)}));
     }
   }
-  wire::AgentOutput nan = output(s, 2, 13);
+  wire::AgentOutputMsg nan = output(s, 2, 13);
   nan.set_r(0, std::numeric_limits<double>::quiet_NaN());
   fuzz::append(batches, Op::kOutput, 2, batch_of({output(s, 2, 12), nan, output(s, 2, 14)}));
   fuzz::append(batches, Op::kOutput, 4, batch_of({output(s, 4, 12), output(s, 4, 11), output(s, 2, 13)}));
   fuzz::append(batches, Op::kOutput, 2, batch_of({}));
-  fuzz::append(batches, Op::kOutput, 4, batch_of(std::vector<wire::AgentOutput>(kMaxOutputBatch + 1)));
+  fuzz::append(batches, Op::kOutput, 4, batch_of(std::vector<wire::AgentOutputMsg>(kMaxOutputBatch + 1)));
   fuzz::append_steps(batches, 15);
   write(dir, "batches", batches);
 
   // Run control: the protocol's messages, then bad ones.
   std::vector<std::uint8_t> ctl{1};
-  fuzz::append(ctl, Op::kControl, 2, bytes_of(control(wire::RunControl::READY, 2)));
-  wire::RunControl probe = control(wire::RunControl::CLOCK_PROBE, 2);
+  fuzz::append(ctl, Op::kControl, 2, bytes_of(control(wire::RunControlMsg::READY, 2)));
+  wire::RunControlMsg probe = control(wire::RunControlMsg::CLOCK_PROBE, 2);
   probe.set_probe_seq(1);
   probe.set_probe_t1_ns(kWall);
   fuzz::append(ctl, Op::kControl, 0, bytes_of(probe));
-  wire::RunControl reply = control(wire::RunControl::CLOCK_REPLY, 2);
+  wire::RunControlMsg reply = control(wire::RunControlMsg::CLOCK_REPLY, 2);
   reply.set_probe_seq(1);
   reply.set_probe_t1_ns(kWall);
   reply.set_probe_t2_ns(kWall + 1000);
   reply.set_probe_t3_ns(kWall + 2000);
   fuzz::append(ctl, Op::kControl, 2, bytes_of(reply));
-  wire::RunControl start = control(wire::RunControl::START, 0);
+  wire::RunControlMsg start = control(wire::RunControlMsg::START, 0);
   start.set_start_wall_ns(kWall);
   fuzz::append(ctl, Op::kControl, 0, bytes_of(start));
-  wire::RunControl stop = control(wire::RunControl::STOP, 0);
+  wire::RunControlMsg stop = control(wire::RunControlMsg::STOP, 0);
   stop.set_reason("ok");
   fuzz::append(ctl, Op::kControl, 0, bytes_of(stop));
-  fuzz::append(ctl, Op::kControl, 3, bytes_of(control(wire::RunControl::START, 0)));  // not the coordinator
-  fuzz::append(ctl, Op::kControl, 2, bytes_of(control(wire::RunControl::READY, 3)));  // names another agent
-  wire::RunControl other = control(wire::RunControl::READY, 4);
+  fuzz::append(ctl, Op::kControl, 3, bytes_of(control(wire::RunControlMsg::START, 0)));  // not the coordinator
+  fuzz::append(ctl, Op::kControl, 2, bytes_of(control(wire::RunControlMsg::READY, 3)));  // names another agent
+  wire::RunControlMsg other = control(wire::RunControlMsg::READY, 4);
   other.set_run_id("another-run");
   fuzz::append(ctl, Op::kControl, 4, bytes_of(other));
   fuzz::append(ctl, Op::kControl, 0, std::vector<std::uint8_t>{0x08, 42, 0x1a, 4, 'f', 'u', 'z', 'z'});  // kind 42

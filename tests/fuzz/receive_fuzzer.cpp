@@ -46,7 +46,7 @@ class Receiver {
   void output(std::uint32_t key, std::span<const std::uint8_t> bytes) {
     // What the validator must account for, worked out apart from it: one count for a message
     // dropped whole, else one per sample.
-    wire::OutputBatch parsed;
+    wire::OutputBatchMsg parsed;
     const int samples = bytes.size() <= outputs_.size_cap() &&
                                 parsed.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))
                             ? parsed.samples_size()
@@ -114,7 +114,7 @@ class Receiver {
   wire::ControlValidator control_;
   OutputSample own_;
   StepTelemetry telemetry_;
-  wire::RunControl message_;
+  wire::RunControlMsg message_;
   long messages_ = 0, accepted_ = 0;
   bool running_ = false;
 };

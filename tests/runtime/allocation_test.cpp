@@ -199,7 +199,7 @@ TEST(Allocation, RealtimeOutputTakeDoesNotAllocate) {
       bytes += static_cast<long>(b.size());
     }
   } sum;
-  const std::vector<std::uint8_t> payload(60, 7);  // about an AgentOutput
+  const std::vector<std::uint8_t> payload(60, 7);  // about an AgentOutputMsg
   long allocations = 0, frees = 0;
   for (int round = 0; round < 20; ++round) {  // the first rounds warm the queue's slots
     for (int k = 0; k < 3; ++k) writer.publish(transport::Channel::kOutput, 1, payload);

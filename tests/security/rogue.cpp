@@ -42,14 +42,14 @@ bool own_sample(std::span<const std::uint8_t> bytes) {
       std::equal(std::begin(kGarbageMark), std::end(kGarbageMark), bytes.begin())) {
     return true;
   }
-  tasksync::wire::OutputBatch outputs;
+  tasksync::wire::OutputBatchMsg outputs;
   if (outputs.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) && outputs.samples_size() > 0 &&
       outputs.samples(0).x_size() > 0 &&
       std::all_of(outputs.samples(0).x().begin(), outputs.samples(0).x().end(),
                   [](double x) { return x == kOwnPosition; })) {
     return true;
   }
-  tasksync::wire::RunControl control;
+  tasksync::wire::RunControlMsg control;
   return tasksync::wire::decode_control(bytes, control) && control.reason() == kOwnReason;
 }
 
@@ -132,8 +132,8 @@ int main(int argc, char** argv) {
   sample.r = tasksync::VecX::Constant(2, 0.5);
   sample.x = tasksync::VecX::Constant(2, kOwnPosition);
   tasksync::wire::Codec codec;
-  tasksync::wire::RunControl stop;
-  stop.set_kind(tasksync::wire::RunControl::STOP);
+  tasksync::wire::RunControlMsg stop;
+  stop.set_kind(tasksync::wire::RunControlMsg::STOP);
   stop.set_run_id(run_id);
   stop.set_reason(kOwnReason);
   const std::vector<std::uint8_t> stop_bytes = tasksync::wire::encode_control(stop);
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
     if (attacking("oversized")) publish(Channel::kOutput, impersonate, oversized, "oversized");
     if (attacking("replay") && captured.size() > kReplayAge) {
       const std::vector<std::uint8_t>& old = captured[captured.size() - 1 - kReplayAge];
-      tasksync::wire::OutputBatch batch;
+      tasksync::wire::OutputBatchMsg batch;
       batch.ParseFromArray(old.data(), static_cast<int>(old.size()));
       publish(Channel::kOutput, impersonate, old, "replay", batch.samples_size());
     }

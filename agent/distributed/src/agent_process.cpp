@@ -62,8 +62,8 @@ void sleep_until(std::int64_t monotonic_deadline_ns) {
   }
 }
 
-wire::RunControl control_message(wire::RunControl::Kind kind, int id, const std::string& run_id) {
-  wire::RunControl m;
+wire::RunControlMsg control_message(wire::RunControlMsg::Kind kind, int id, const std::string& run_id) {
+  wire::RunControlMsg m;
   m.set_kind(kind);
   m.set_agent(static_cast<std::uint32_t>(id));
   m.set_run_id(run_id);
@@ -80,22 +80,22 @@ class AgentProcess::ControlSink final : public transport::Sink {
         id_(static_cast<std::uint32_t>(id)),
         task_dim_(scenario.trajectory.dim()) {}
   void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override {
-    wire::RunControl message;
+    wire::RunControlMsg message;
     if (!validator.check(key, bytes, message)) return;
-    if (message.kind() == wire::RunControl::CLOCK_PROBE && message.agent() == id_) {
+    if (message.kind() == wire::RunControlMsg::CLOCK_PROBE && message.agent() == id_) {
       probe = message;
       probe_arrival_ns = arrival_ns;  // t2
       probe_pending = true;
-    } else if (message.kind() == wire::RunControl::START ||
-               (message.kind() == wire::RunControl::RUNNING && message.agent() != id_ && !started)) {
+    } else if (message.kind() == wire::RunControlMsg::START ||
+               (message.kind() == wire::RunControlMsg::RUNNING && message.agent() != id_ && !started)) {
       // START, or a running agent's word of it: so a restarted agent joins even while the
       // coordinator is down too.
       started = true;
       start_wall_ns = message.start_wall_ns();
-    } else if (message.kind() == wire::RunControl::STOP) {
+    } else if (message.kind() == wire::RunControlMsg::STOP) {
       stopped = true;
       stop_reason = message.reason();
-    } else if (message.kind() == wire::RunControl::OPERATOR && message.agent() == id_ && operator_node &&
+    } else if (message.kind() == wire::RunControlMsg::OPERATOR && message.agent() == id_ && operator_node &&
                wire::get_command(message.command(), task_dim_, command_)) {
       operator_node->file_operator(command_);  // the validator addressed it to this agent, the leader
     }
@@ -106,7 +106,7 @@ class AgentProcess::ControlSink final : public transport::Sink {
   std::int64_t start_wall_ns = 0;
   std::string stop_reason;
   bool probe_pending = false;  ///< a clock probe awaits its reply
-  wire::RunControl probe;
+  wire::RunControlMsg probe;
   std::int64_t probe_arrival_ns = 0;
   wire::ControlValidator validator;
 
@@ -187,7 +187,8 @@ bool AgentProcess::await_start() {
     take_control();
     if (!ready_sent_ && !control_->started && net_.matched_writers(Channel::kOutput) >= in_degree &&
         net_.matched_readers(Channel::kOutput) >= out_degree_ && net_.matched_readers(Channel::kTelemetry) >= 1) {
-      net_.publish(Channel::kStatus, id_, wire::encode_control(control_message(wire::RunControl::READY, id_, options_.run_id)));
+      net_.publish(Channel::kStatus, id_,
+                   wire::encode_control(control_message(wire::RunControlMsg::READY, id_, options_.run_id)));
       net_.flush();
       ready_sent_ = true;
       hooks_.announce("ready");
@@ -230,7 +231,7 @@ bool AgentProcess::enter() {
   next_step_ = first_step_;
   outputs_ = std::make_unique<OutputSink>(scenario_, *node_);
   if (node_->has_operator()) control_->operator_node = node_.get();
-  wire::RunControl running = control_message(wire::RunControl::RUNNING, id_, options_.run_id);
+  wire::RunControlMsg running = control_message(wire::RunControlMsg::RUNNING, id_, options_.run_id);
   running.set_start_wall_ns(start_wall_ns);
   net_.publish(Channel::kStatus, id_, wire::encode_control(running));
   net_.flush();
@@ -384,13 +385,13 @@ void AgentProcess::fill_report() {
     LinkResult result = link.result();
     result.dds = LinkResult::Dds{senders_[slot].deadline_missed, senders_[slot].liveliness_lost,
                                  senders_[slot].arrivals_overflowed};
-    wire::LinkStats* stats = report_.add_links();
+    wire::LinkStatsMsg* stats = report_.add_links();
     stats->set_from(static_cast<std::uint32_t>(link.sender()));
     stats->set_to(static_cast<std::uint32_t>(id_));
     wire::put_link(result, *stats);
   }
   if (realtime_) {
-    wire::LoopStats* loop = report_.mutable_loop();
+    wire::LoopStatsMsg* loop = report_.mutable_loop();
     loop->set_steps(lateness_.count());
     loop->set_deadline_misses(deadline_misses_);
     loop->set_lateness_p50(lateness_.quantile(0.5));

@@ -25,8 +25,8 @@ class ReplySink final : public transport::Sink {
   }
   void on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t arrival_ns) override {
     const std::int64_t t4 = arrival_ns;  // the reply's arrival is part of the round trip
-    wire::RunControl m;
-    if (!validator_.check(key, bytes, m) || key != agent_ || m.kind() != wire::RunControl::CLOCK_REPLY ||
+    wire::RunControlMsg m;
+    if (!validator_.check(key, bytes, m) || key != agent_ || m.kind() != wire::RunControlMsg::CLOCK_REPLY ||
         m.probe_seq() != seq_) {
       return;  // READY, our own probe, or a stale reply
     }
@@ -73,8 +73,8 @@ std::vector<ClockEstimate> probe_clocks(transport::Transport& net, const std::st
     for (std::size_t i = 0; i < ids.size(); ++i) {
       if (misses[i] >= 2) continue;
       sink.expect(ids[i], ++seq);
-      wire::RunControl probe;
-      probe.set_kind(wire::RunControl::CLOCK_PROBE);
+      wire::RunControlMsg probe;
+      probe.set_kind(wire::RunControlMsg::CLOCK_PROBE);
       probe.set_agent(ids[i]);
       probe.set_run_id(run_id);
       probe.set_probe_seq(seq);
@@ -146,9 +146,9 @@ SummaryAdditions clock_summary(const Scenario& s, const std::vector<ClockEstimat
   return out;
 }
 
-wire::RunControl clock_reply(const wire::RunControl& probe, std::int64_t t2_ns, std::int64_t t3_ns) {
-  wire::RunControl reply;
-  reply.set_kind(wire::RunControl::CLOCK_REPLY);
+wire::RunControlMsg clock_reply(const wire::RunControlMsg& probe, std::int64_t t2_ns, std::int64_t t3_ns) {
+  wire::RunControlMsg reply;
+  reply.set_kind(wire::RunControlMsg::CLOCK_REPLY);
   reply.set_agent(probe.agent());
   reply.set_run_id(probe.run_id());
   reply.set_probe_seq(probe.probe_seq());

@@ -37,13 +37,13 @@ ReadySink::ReadySink(const Scenario& scenario, const std::string& run_id, bool r
     : validator(scenario, run_id, realtime), s_(scenario), ready_at_(scenario.agents.size()) {}
 
 void ReadySink::on_message(std::uint32_t key, std::span<const std::uint8_t> bytes, std::int64_t) {
-  wire::RunControl m;
+  wire::RunControlMsg m;
   if (!validator.check(key, bytes, m)) return;
-  if (m.kind() == wire::RunControl::READY) {
+  if (m.kind() == wire::RunControlMsg::READY) {
     auto& at = ready_at_[wire::agent_index(s_, m.agent())];  // a known agent
     if (!at) at = std::chrono::steady_clock::now();
   }
-  if (m.kind() == wire::RunControl::RUNNING) {
+  if (m.kind() == wire::RunControlMsg::RUNNING) {
     running = true;
     running_start_wall_ns = m.start_wall_ns();
   }
@@ -80,8 +80,8 @@ void Coordinator::on_operator_frame(std::string_view frame) {
   if (!op.enabled() || !op.trace.empty() || !collecting_) return;
   const std::optional<OperatorCommand> command = console_.parse(frame, scenario_time(), realtime_ns());
   if (!command) return;
-  wire::RunControl m;
-  m.set_kind(wire::RunControl::OPERATOR);
+  wire::RunControlMsg m;
+  m.set_kind(wire::RunControlMsg::OPERATOR);
   m.set_run_id(options_.run_id);
   m.set_agent(static_cast<std::uint32_t>(s_.agents[op.agent].id));
   wire::put_command(*command, *m.mutable_command());
@@ -109,8 +109,9 @@ int Coordinator::run(SteadyClock::time_point wall_start) {
   return status;
 }
 
-void Coordinator::publish_control(wire::RunControl::Kind kind, std::int64_t start_wall_ns, const std::string& reason) {
-  wire::RunControl m;
+void Coordinator::publish_control(wire::RunControlMsg::Kind kind, std::int64_t start_wall_ns,
+                                  const std::string& reason) {
+  wire::RunControlMsg m;
   m.set_kind(kind);
   m.set_run_id(options_.run_id);
   m.set_start_wall_ns(start_wall_ns);
@@ -177,7 +178,7 @@ void Coordinator::start() {
     const std::int64_t start_wall_ns = realtime_ns() + (realtime_ ? kRealtimeStartLeadNs : 0);
     // The virtual clock does not read the start time; an agent that finds it long past knows it
     // was restarted into a running group.
-    publish_control(wire::RunControl::START, start_wall_ns, "");
+    publish_control(wire::RunControlMsg::START, start_wall_ns, "");
     start_wall_ns_ = start_wall_ns;
     run_state_ = "running";
   } catch (const std::runtime_error& e) {  // the transport could not send a probe or START
@@ -244,7 +245,7 @@ std::string Coordinator::describe_lost(const std::vector<int>& lost) const {
 void Coordinator::stop() {
   status_ = interrupted_ ? "incomplete" : failure_.empty() ? "ok" : "failed";
   try {
-    publish_control(wire::RunControl::STOP, 0, status_);
+    publish_control(wire::RunControlMsg::STOP, 0, status_);
   } catch (const std::runtime_error& e) {  // the agents stop on their own after --timeout
     failure_ += (failure_.empty() ? "" : "; ") + std::string("STOP was not sent: ") + e.what();
     status_ = "failed";

@@ -62,7 +62,7 @@ OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uin
   }
   // Sample by sample, in order: each is checked against the link as the ones before it left it.
   IncomingLink& link = node_.link(verdict.slot);
-  for (const AgentOutput& m : message_.samples()) {
+  for (const AgentOutputMsg& m : message_.samples()) {
     if (const auto reason = check_fields(m, link, key)) {
       drop(verdict, *reason, key, bytes.size());
       continue;
@@ -90,7 +90,7 @@ OutputVerdict OutputValidator::admit(std::uint32_t key, std::span<const std::uin
   return verdict;
 }
 
-std::optional<SampleReject> OutputValidator::check_fields(const AgentOutput& m, const IncomingLink& link,
+std::optional<SampleReject> OutputValidator::check_fields(const AgentOutputMsg& m, const IncomingLink& link,
                                                           std::uint32_t key) const {
   if (m.sender() != key) return SampleReject::kSenderMismatch;
   if (m.r_size() != task_dim_ || m.x_size() != task_dim_ || m.reference_size() != reference_size_ ||
@@ -150,7 +150,7 @@ void OutputValidator::drop(OutputVerdict& verdict, SampleReject reason, std::uin
 ControlValidator::ControlValidator(const Scenario& scenario, std::string run_id, bool realtime, std::FILE* log)
     : scenario_(scenario), run_id_(std::move(run_id)), realtime_(realtime), log_file_(log) {}
 
-bool ControlValidator::check(std::uint32_t key, std::span<const std::uint8_t> bytes, RunControl& message) {
+bool ControlValidator::check(std::uint32_t key, std::span<const std::uint8_t> bytes, RunControlMsg& message) {
   std::optional<ControlReject> reason;
   if (bytes.size() > kControlSizeCap) {
     reason = ControlReject::kOversized;
@@ -170,11 +170,12 @@ bool ControlValidator::check(std::uint32_t key, std::span<const std::uint8_t> by
   return false;
 }
 
-std::optional<ControlReject> ControlValidator::check_fields(std::uint32_t key, const RunControl& m) const {
-  const RunControl::Kind kind = m.kind();
-  const bool from_agent = kind == RunControl::READY || kind == RunControl::CLOCK_REPLY || kind == RunControl::RUNNING;
-  const bool from_coordinator = kind == RunControl::START || kind == RunControl::STOP ||
-                                kind == RunControl::CLOCK_PROBE || kind == RunControl::OPERATOR;
+std::optional<ControlReject> ControlValidator::check_fields(std::uint32_t key, const RunControlMsg& m) const {
+  const RunControlMsg::Kind kind = m.kind();
+  const bool from_agent =
+      kind == RunControlMsg::READY || kind == RunControlMsg::CLOCK_REPLY || kind == RunControlMsg::RUNNING;
+  const bool from_coordinator = kind == RunControlMsg::START || kind == RunControlMsg::STOP ||
+                                kind == RunControlMsg::CLOCK_PROBE || kind == RunControlMsg::OPERATOR;
   if (!from_agent && !from_coordinator) return ControlReject::kUnknownKind;
   if (m.run_id() != run_id_) return ControlReject::kWrongRun;
   if (from_agent) {
@@ -186,23 +187,23 @@ std::optional<ControlReject> ControlValidator::check_fields(std::uint32_t key, c
   }
   bool fields_ok = true;
   switch (kind) {
-    case RunControl::READY: fields_ok = m.start_wall_ns() == 0 && m.reason().empty(); break;
-    case RunControl::RUNNING:
+    case RunControlMsg::READY: fields_ok = m.start_wall_ns() == 0 && m.reason().empty(); break;
+    case RunControlMsg::RUNNING:
       fields_ok = m.reason().empty() && m.start_wall_ns() >= 0 && (!realtime_ || m.start_wall_ns() > 0);
       break;
     // The stamps are CLOCK_REALTIME, so positive; that also keeps their differences from overflowing.
-    case RunControl::CLOCK_REPLY:
+    case RunControlMsg::CLOCK_REPLY:
       fields_ok = m.probe_t1_ns() > 0 && m.probe_t2_ns() > 0 && m.probe_t3_ns() > 0;
       break;
-    case RunControl::CLOCK_PROBE: fields_ok = agent_index(scenario_, m.agent()) >= 0 && m.probe_t1_ns() > 0; break;
+    case RunControlMsg::CLOCK_PROBE: fields_ok = agent_index(scenario_, m.agent()) >= 0 && m.probe_t1_ns() > 0; break;
     // The real-time clock starts at start_wall_ns; the virtual clock does not read it.
-    case RunControl::START:
+    case RunControlMsg::START:
       fields_ok = m.agent() == 0 && m.start_wall_ns() >= 0 && (!realtime_ || m.start_wall_ns() > 0);
       break;
     // The reason ends up in the agents' logs and reports.
-    case RunControl::STOP: fields_ok = m.agent() == 0 && m.start_wall_ns() == 0 && printable(m.reason()); break;
+    case RunControlMsg::STOP: fields_ok = m.agent() == 0 && m.start_wall_ns() == 0 && printable(m.reason()); break;
     // To the operator's leader only; the command's own checks are get_command's.
-    case RunControl::OPERATOR: {
+    case RunControlMsg::OPERATOR: {
       const int leader = scenario_.operator_spec.agent;
       tasksync::OperatorCommand command;
       fields_ok = leader >= 0 && m.agent() == static_cast<std::uint32_t>(scenario_.agents[leader].id) &&

@@ -57,15 +57,15 @@ bool past_ready(const Announcement& a) { return a.role == "agent" && (a.state ==
 /// Calls `each` for every output sample of the messages taken.
 class OutputSamples final : public transport::Sink {
  public:
-  explicit OutputSamples(std::function<void(const wire::AgentOutput&)> each) : each_(std::move(each)) {}
+  explicit OutputSamples(std::function<void(const wire::AgentOutputMsg&)> each) : each_(std::move(each)) {}
   void on_message(std::uint32_t, std::span<const std::uint8_t> bytes, std::int64_t) override {
     if (!batch_.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) return;  // not ours to judge: skipped
-    for (const wire::AgentOutput& sample : batch_.samples()) each_(sample);
+    for (const wire::AgentOutputMsg& sample : batch_.samples()) each_(sample);
   }
 
  private:
-  std::function<void(const wire::AgentOutput&)> each_;
-  wire::OutputBatch batch_;
+  std::function<void(const wire::AgentOutputMsg&)> each_;
+  wire::OutputBatchMsg batch_;
 };
 
 std::string host_name() {
@@ -124,7 +124,7 @@ int run_ps(const IntrospectionOptions& options) {
   }
   for (const auto& [run_id, agents] : running) {
     const auto reader = output_reader(options.process, run_id, agents);
-    OutputSamples sink([&, run = run_id](const wire::AgentOutput& o) {
+    OutputSamples sink([&, run = run_id](const wire::AgentOutputMsg& o) {
       long& step = steps[{run, static_cast<int>(o.sender())}];
       step = std::max(step, static_cast<long>(o.step()));
     });
@@ -200,7 +200,7 @@ int run_echo(const IntrospectionOptions& options, int agent, long count) {
   const std::string run_id = matches.front().run_id;
   const auto reader = output_reader(options.process, run_id, {static_cast<std::uint32_t>(agent)});
   long printed = 0;
-  OutputSamples sink([&](const wire::AgentOutput& o) {
+  OutputSamples sink([&](const wire::AgentOutputMsg& o) {
     if (count > 0 && printed >= count) return;
     ++printed;
     if (options.json) {

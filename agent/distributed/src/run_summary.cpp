@@ -32,7 +32,7 @@ void add_report_keys(const AgentReports& reports, const RejectCounts<ControlReje
     }
     telemetry_unsent[id] = report->telemetry_unsent();
     if (report->has_loop()) {
-      const wire::LoopStats& l = report->loop();
+      const wire::LoopStatsMsg& l = report->loop();
       loops[id] = {{"steps", l.steps()},
                    {"deadline_misses", l.deadline_misses()},
                    {"lateness_p50", l.lateness_p50()},
@@ -74,7 +74,7 @@ std::vector<std::optional<LinkResult>> reported_links(const Scenario& scenario, 
   std::vector<std::optional<LinkResult>> out(scenario.links.size());
   for (const auto& report : reports) {
     if (!report) continue;
-    for (const wire::LinkStats& l : report->links()) {
+    for (const wire::LinkStatsMsg& l : report->links()) {
       const int link = link_index(scenario, l.from(), l.to());
       if (link < 0) continue;
       LinkResult result = wire::get_link(l);

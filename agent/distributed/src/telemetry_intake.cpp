@@ -23,7 +23,7 @@ void TelemetryIntake::on_message(std::uint32_t, std::span<const std::uint8_t> by
     report(codec_.telemetry.report(), now);
     return;
   }
-  for (const wire::StepTelemetry& m : codec_.telemetry.batch().steps()) {
+  for (const wire::StepTelemetryMsg& m : codec_.telemetry.batch().steps()) {
     if (wire::decode_step(m, s_, graph_, step_)) file(step_, now); else ++invalid_;
   }
 }
@@ -41,7 +41,7 @@ void TelemetryIntake::file(const StepTelemetry& step, StepAligner::SteadyClock::
   }
 }
 
-void TelemetryIntake::report(const wire::AgentReport& r, StepAligner::SteadyClock::time_point now) {
+void TelemetryIntake::report(const wire::AgentReportMsg& r, StepAligner::SteadyClock::time_point now) {
   const int index = wire::agent_index(s_, r.agent());
   if (index < 0) {
     ++invalid_;

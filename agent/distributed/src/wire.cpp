@@ -36,24 +36,24 @@ std::span<const std::uint8_t> serialize(const google::protobuf::MessageLite& mes
 static_assert(static_cast<int>(tasksync::StepStatus::kOk) == wire::STEP_OK &&
               static_cast<int>(tasksync::StepStatus::kSingular) == wire::STEP_SINGULAR &&
               static_cast<int>(tasksync::StepStatus::kNonFinite) == wire::STEP_NON_FINITE &&
-              wire::StepStatus_MAX == wire::STEP_NON_FINITE);
-static_assert(static_cast<int>(tasksync::LinkEvent::Kind::kDeadlineMissed) == wire::LinkEvent::DEADLINE_MISSED &&
-              static_cast<int>(tasksync::LinkEvent::Kind::kRecovered) == wire::LinkEvent::RECOVERED &&
-              static_cast<int>(tasksync::LinkEvent::Kind::kDropped) == wire::LinkEvent::DROPPED &&
-              static_cast<int>(tasksync::LinkEvent::Kind::kReadmitted) == wire::LinkEvent::READMITTED &&
-              wire::LinkEvent::Kind_MAX == wire::LinkEvent::READMITTED);
-static_assert(static_cast<int>(DropCause::kNone) == wire::LinkEvent::CAUSE_NONE &&
-              static_cast<int>(DropCause::kLiveliness) == wire::LinkEvent::LIVELINESS_LOST &&
-              static_cast<int>(DropCause::kStale) == wire::LinkEvent::STALE &&
-              static_cast<int>(DropCause::kPeer) == wire::LinkEvent::PEER_DROPPED &&
-              wire::LinkEvent::Cause_MAX == wire::LinkEvent::PEER_DROPPED);
+              wire::StepStatusMsg_MAX == wire::STEP_NON_FINITE);
+static_assert(static_cast<int>(tasksync::LinkEvent::Kind::kDeadlineMissed) == wire::LinkEventMsg::DEADLINE_MISSED &&
+              static_cast<int>(tasksync::LinkEvent::Kind::kRecovered) == wire::LinkEventMsg::RECOVERED &&
+              static_cast<int>(tasksync::LinkEvent::Kind::kDropped) == wire::LinkEventMsg::DROPPED &&
+              static_cast<int>(tasksync::LinkEvent::Kind::kReadmitted) == wire::LinkEventMsg::READMITTED &&
+              wire::LinkEventMsg::Kind_MAX == wire::LinkEventMsg::READMITTED);
+static_assert(static_cast<int>(DropCause::kNone) == wire::LinkEventMsg::CAUSE_NONE &&
+              static_cast<int>(DropCause::kLiveliness) == wire::LinkEventMsg::LIVELINESS_LOST &&
+              static_cast<int>(DropCause::kStale) == wire::LinkEventMsg::STALE &&
+              static_cast<int>(DropCause::kPeer) == wire::LinkEventMsg::PEER_DROPPED &&
+              wire::LinkEventMsg::Cause_MAX == wire::LinkEventMsg::PEER_DROPPED);
 
-wire::StepStatus to_wire(tasksync::StepStatus s) { return static_cast<wire::StepStatus>(s); }
-tasksync::StepStatus from_wire(wire::StepStatus s) { return static_cast<tasksync::StepStatus>(s); }
-wire::LinkEvent::Kind to_wire(tasksync::LinkEvent::Kind k) { return static_cast<wire::LinkEvent::Kind>(k); }
-tasksync::LinkEvent::Kind from_wire(wire::LinkEvent::Kind k) { return static_cast<tasksync::LinkEvent::Kind>(k); }
-wire::LinkEvent::Cause to_wire(DropCause c) { return static_cast<wire::LinkEvent::Cause>(c); }
-DropCause from_wire(wire::LinkEvent::Cause c) { return static_cast<DropCause>(c); }
+wire::StepStatusMsg to_wire(tasksync::StepStatus s) { return static_cast<wire::StepStatusMsg>(s); }
+tasksync::StepStatus from_wire(wire::StepStatusMsg s) { return static_cast<tasksync::StepStatus>(s); }
+wire::LinkEventMsg::Kind to_wire(tasksync::LinkEvent::Kind k) { return static_cast<wire::LinkEventMsg::Kind>(k); }
+tasksync::LinkEvent::Kind from_wire(wire::LinkEventMsg::Kind k) { return static_cast<tasksync::LinkEvent::Kind>(k); }
+wire::LinkEventMsg::Cause to_wire(DropCause c) { return static_cast<wire::LinkEventMsg::Cause>(c); }
+DropCause from_wire(wire::LinkEventMsg::Cause c) { return static_cast<DropCause>(c); }
 
 int agent_index(const Scenario& scenario, std::uint32_t id) {
   for (std::size_t i = 0; i < scenario.agents.size(); ++i) {
@@ -63,7 +63,7 @@ int agent_index(const Scenario& scenario, std::uint32_t id) {
 }
 
 void append_output(const OutputSample& s, Codec& codec) {
-  AgentOutput& m = *codec.outputs.add_samples();  // reuses a cleared sample once warm
+  AgentOutputMsg& m = *codec.outputs.add_samples();  // reuses a cleared sample once warm
   m.set_sender(s.sender);
   m.set_step(s.step);
   m.set_send_time(s.send_time);
@@ -77,7 +77,7 @@ void append_output(const OutputSample& s, Codec& codec) {
 int output_batch_size(const Codec& codec) { return codec.outputs.samples_size(); }
 
 std::span<const std::uint8_t> encode_outputs(std::int64_t wall_send_ns, Codec& codec) {
-  for (AgentOutput& m : *codec.outputs.mutable_samples()) m.set_wall_send_ns(wall_send_ns);
+  for (AgentOutputMsg& m : *codec.outputs.mutable_samples()) m.set_wall_send_ns(wall_send_ns);
   // No reallocation as the steps' varints grow.
   codec.buffer.reserve(max_batch_bytes(kMaxTaskDim, true, static_cast<int>(kMaxOutputBatch)));
   const auto bytes = serialize(codec.outputs, codec);
@@ -92,7 +92,7 @@ std::span<const std::uint8_t> encode_output(const OutputSample& s, std::int64_t 
 }
 
 void append_step(const tasksync::StepTelemetry& s, Codec& codec) {
-  wire::StepTelemetry& m = *codec.telemetry.mutable_batch()->add_steps();
+  wire::StepTelemetryMsg& m = *codec.telemetry.mutable_batch()->add_steps();
   m.set_agent(s.agent);
   m.set_step(s.step);
   m.set_t(s.t);
@@ -110,7 +110,7 @@ void append_step(const tasksync::StepTelemetry& s, Codec& codec) {
   if (s.has_operator) put_operator_step(s.operator_receipt, s.operator_counts, *m.mutable_operator_step());
 }
 
-void put_command(const tasksync::OperatorCommand& c, wire::OperatorCommand& out) {
+void put_command(const tasksync::OperatorCommand& c, wire::OperatorCommandMsg& out) {
   out.set_seq(static_cast<std::uint64_t>(c.seq));
   out.set_send_time(c.send_time);
   out.set_wall_send_ns(c.wall_send_ns);
@@ -118,7 +118,7 @@ void put_command(const tasksync::OperatorCommand& c, wire::OperatorCommand& out)
   put(c.target, out.mutable_target());
 }
 
-bool get_command(const wire::OperatorCommand& m, int task_dim, tasksync::OperatorCommand& out) {
+bool get_command(const wire::OperatorCommandMsg& m, int task_dim, tasksync::OperatorCommand& out) {
   // A non-finite target passes: the leader drops it and counts it (OperatorCounts::nonfinite).
   if (m.target_size() != task_dim || !std::isfinite(m.send_time()) || m.send_time() < 0.0) return false;
   out.seq = static_cast<long>(m.seq());
@@ -130,7 +130,7 @@ bool get_command(const wire::OperatorCommand& m, int task_dim, tasksync::Operato
   return true;
 }
 
-void put_operator_step(const OperatorReceipt& r, const tasksync::OperatorCounts& c, wire::OperatorStep& out) {
+void put_operator_step(const OperatorReceipt& r, const tasksync::OperatorCounts& c, wire::OperatorStepMsg& out) {
   out.set_applied(r.applied);
   if (r.applied) {
     put_command({r.seq, r.send_time, r.wall_send_ns, r.active, r.target}, *out.mutable_command());
@@ -139,7 +139,7 @@ void put_operator_step(const OperatorReceipt& r, const tasksync::OperatorCounts&
   out.set_clamped(r.clamped);
   out.set_rate_limited(r.rate_limited);
   out.set_wall_applied_ns(r.wall_applied_ns);
-  wire::OperatorCounts& counts = *out.mutable_counts();
+  wire::OperatorCountsMsg& counts = *out.mutable_counts();
   counts.set_received(c.received);
   counts.set_lost(c.lost);
   counts.set_applied(c.applied);
@@ -150,7 +150,7 @@ void put_operator_step(const OperatorReceipt& r, const tasksync::OperatorCounts&
 }
 
 /// The operator step of the leader's telemetry; false when it does not fit.
-bool get_operator_step(const wire::OperatorStep& m, int task_dim, OperatorReceipt& r, tasksync::OperatorCounts& c) {
+bool get_operator_step(const wire::OperatorStepMsg& m, int task_dim, OperatorReceipt& r, tasksync::OperatorCounts& c) {
   r.applied = m.applied();
   if (r.applied) {
     tasksync::OperatorCommand command;
@@ -167,7 +167,7 @@ bool get_operator_step(const wire::OperatorStep& m, int task_dim, OperatorReceip
   r.clamped = m.clamped();
   r.rate_limited = m.rate_limited();
   r.wall_applied_ns = m.wall_applied_ns();
-  const wire::OperatorCounts& counts = m.counts();
+  const wire::OperatorCountsMsg& counts = m.counts();
   c = {static_cast<long>(counts.received()), static_cast<long>(counts.lost()),  static_cast<long>(counts.applied()),
        static_cast<long>(counts.nonfinite()), static_cast<long>(counts.flood()),  static_cast<long>(counts.clamped()),
        static_cast<long>(counts.rate_limited())};
@@ -184,8 +184,8 @@ std::span<const std::uint8_t> encode_batch(Codec& codec) {
   return bytes;
 }
 
-std::span<const std::uint8_t> encode_report(const AgentReport& report, Codec& codec) {
-  Telemetry message;
+std::span<const std::uint8_t> encode_report(const AgentReportMsg& report, Codec& codec) {
+  TelemetryMsg message;
   *message.mutable_report() = report;
   return serialize(message, codec);
 }
@@ -195,10 +195,11 @@ bool parse_telemetry(std::span<const std::uint8_t> bytes, Codec& codec) {
          (codec.telemetry.has_batch() || codec.telemetry.has_report());
 }
 
-bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, const CommunicationGraph& graph,
+bool decode_step(const wire::StepTelemetryMsg& m, const Scenario& scenario, const CommunicationGraph& graph,
                  tasksync::StepTelemetry& out) {
   const int index = agent_index(scenario, m.agent());
-  if (index < 0 || m.step() > static_cast<std::uint64_t>(scenario.steps()) || !wire::StepStatus_IsValid(m.status())) {
+  if (index < 0 || m.step() > static_cast<std::uint64_t>(scenario.steps()) ||
+      !wire::StepStatusMsg_IsValid(m.status())) {
     return false;
   }
   const int m_dim = scenario.trajectory.dim();
@@ -228,22 +229,22 @@ bool decode_step(const wire::StepTelemetry& m, const Scenario& scenario, const C
   return true;
 }
 
-std::vector<std::uint8_t> encode_control(const RunControl& control) {
+std::vector<std::uint8_t> encode_control(const RunControlMsg& control) {
   std::vector<std::uint8_t> bytes(control.ByteSizeLong());
   control.SerializeToArray(bytes.data(), static_cast<int>(bytes.size()));
   return bytes;
 }
 
-std::uint32_t control_key(const RunControl& control) {
-  return control.kind() == RunControl::OPERATOR ? control.agent() : 0;
+std::uint32_t control_key(const RunControlMsg& control) {
+  return control.kind() == RunControlMsg::OPERATOR ? control.agent() : 0;
 }
 
-bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control) {
+bool decode_control(std::span<const std::uint8_t> bytes, RunControlMsg& control) {
   return control.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) &&
-         control.kind() != RunControl::KIND_UNSPECIFIED;
+         control.kind() != RunControlMsg::KIND_UNSPECIFIED;
 }
 
-void put_link(const LinkResult& r, wire::LinkStats& out) {
+void put_link(const LinkResult& r, wire::LinkStatsMsg& out) {
   out.set_received(r.received);
   out.set_late_dropped(r.late_dropped);
   out.set_duplicates(r.duplicates);
@@ -260,7 +261,7 @@ void put_link(const LinkResult& r, wire::LinkStats& out) {
   out.set_effective_max(r.effective_max);
   out.set_effective_rate_max(r.effective_rate_max);
   out.set_gaps(r.gaps);
-  wire::LinkHealth& h = *out.mutable_health();
+  wire::LinkHealthMsg& h = *out.mutable_health();
   h.set_deadline_missed(r.health.deadline_missed);
   h.set_recovered(r.health.recovered);
   h.set_dropped(r.health.dropped);
@@ -268,7 +269,7 @@ void put_link(const LinkResult& r, wire::LinkStats& out) {
   h.set_dropped_seconds(r.health.dropped_seconds);
   h.set_events_total(r.health.events_total);
   for (const tasksync::LinkEvent& e : r.health.events) {
-    wire::LinkEvent& event = *h.add_events();
+    wire::LinkEventMsg& event = *h.add_events();
     event.set_kind(to_wire(e.kind));
     event.set_t(e.t);
     event.set_cause(to_wire(e.cause));
@@ -280,7 +281,7 @@ void put_link(const LinkResult& r, wire::LinkStats& out) {
   }
 }
 
-LinkResult get_link(const wire::LinkStats& l) {
+LinkResult get_link(const wire::LinkStatsMsg& l) {
   LinkResult r;
   r.received = static_cast<long>(l.received());
   r.late_dropped = static_cast<long>(l.late_dropped());
@@ -297,16 +298,16 @@ LinkResult get_link(const wire::LinkStats& l) {
   r.effective_max = l.effective_max();
   r.effective_rate_max = l.effective_rate_max();
   r.gaps = static_cast<long>(l.gaps());
-  const wire::LinkHealth& h = l.health();
+  const wire::LinkHealthMsg& h = l.health();
   r.health.deadline_missed = static_cast<long>(h.deadline_missed());
   r.health.recovered = static_cast<long>(h.recovered());
   r.health.dropped = static_cast<long>(h.dropped());
   r.health.readmitted = static_cast<long>(h.readmitted());
   r.health.dropped_seconds = h.dropped_seconds();
   r.health.events_total = static_cast<long>(h.events_total());
-  for (const wire::LinkEvent& e : h.events()) {
+  for (const wire::LinkEventMsg& e : h.events()) {
     // Telemetry comes from authenticated agents; out-of-range enums still must not index arrays.
-    if (!wire::LinkEvent::Kind_IsValid(e.kind()) || !wire::LinkEvent::Cause_IsValid(e.cause())) continue;
+    if (!wire::LinkEventMsg::Kind_IsValid(e.kind()) || !wire::LinkEventMsg::Cause_IsValid(e.cause())) continue;
     r.health.events.push_back({from_wire(e.kind()), e.t(), from_wire(e.cause())});
   }
   r.dds = LinkResult::Dds{static_cast<long>(h.dds_deadline_missed()), static_cast<long>(h.dds_liveliness_lost()),

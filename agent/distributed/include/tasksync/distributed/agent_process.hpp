@@ -7,7 +7,7 @@
 //   enter        start with the group or (re)join it; RUNNING; real-time set-up
 //   run_steps    the control steps (virtual clock: each waits for the samples it needs)
 //   drain        the neighbours' last samples, so the link counts are complete
-//   send_report  the final AgentReport to the coordinator
+//   send_report  the final AgentReportMsg to the coordinator
 //   linger       until STOP, so reliable data is delivered before the process leaves
 
 #include <functional>
@@ -69,7 +69,7 @@ class AgentProcess {
   void linger();
 
   const AgentNode& node() const { return *node_; }
-  const wire::AgentReport& report() const { return report_; }
+  const wire::AgentReportMsg& report() const { return report_; }
   bool ok() const { return report_.ok(); }
   long first_step() const { return first_step_; }
   /// The next step run_steps() would run (first_step() before it ran).
@@ -117,7 +117,7 @@ class AgentProcess {
   /// Outputs per message: 1 in real time, output_batch_steps under the virtual clock.
   int batch_steps_;
   wire::Codec codec_;
-  wire::AgentReport report_;
+  wire::AgentReportMsg report_;
   bool ready_sent_ = false;
   long first_step_ = 0, next_step_ = 0;
   long sent_ = 0, telemetry_unsent_ = 0;

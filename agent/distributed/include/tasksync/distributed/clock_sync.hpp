@@ -1,7 +1,7 @@
 #pragma once
 // Clock offset of each agent's host against the coordinator's, estimated NTP-style over the
 // control topic between READY and START (RFC 5905, section 8: on-wire protocol, clock filter).
-// Cross-host stamps (START's t = 0, AgentOutput.wall_send_ns) are CLOCK_REALTIME: the estimate
+// Cross-host stamps (START's t = 0, AgentOutputMsg.wall_send_ns) are CLOCK_REALTIME: the estimate
 // says how far the hosts disagree, so that measured one-way latencies can be corrected or flagged.
 
 #include <chrono>
@@ -71,6 +71,6 @@ SummaryAdditions clock_summary(const Scenario& scenario, const std::vector<Clock
 
 /// Agent side: the reply to `probe` (a CLOCK_PROBE for this agent), taken at `t2_ns` and sent at
 /// `t3_ns` (CLOCK_REALTIME).
-wire::RunControl clock_reply(const wire::RunControl& probe, std::int64_t t2_ns, std::int64_t t3_ns);
+wire::RunControlMsg clock_reply(const wire::RunControlMsg& probe, std::int64_t t2_ns, std::int64_t t3_ns);
 
 }  // namespace tasksync

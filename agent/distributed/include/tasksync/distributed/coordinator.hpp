@@ -84,7 +84,7 @@ class Coordinator {
   std::string describe_lost(const std::vector<int>& lost) const;
   void stop();
   int summarize(SteadyClock::time_point wall_start);
-  void publish_control(wire::RunControl::Kind kind, std::int64_t start_wall_ns, const std::string& reason);
+  void publish_control(wire::RunControlMsg::Kind kind, std::int64_t start_wall_ns, const std::string& reason);
   void poll(std::chrono::milliseconds within = std::chrono::milliseconds(0)) {
     interrupted_ = poll_(within) || interrupted_;
   }

@@ -17,13 +17,13 @@
 
 namespace tasksync::wire {
 
-/// Bytes an OutputBatch of task dimension m may take: the longest valid encoding of a full batch
+/// Bytes an OutputBatchMsg of task dimension m may take: the longest valid encoding of a full batch
 /// (max_batch_bytes of kMaxOutputBatch samples) plus 64 bytes for fields a later version may add.
 std::size_t output_size_cap(int task_dim, bool shares_reference);
-/// Bytes a RunControl may take (ids and reasons are short strings).
+/// Bytes a RunControlMsg may take (ids and reasons are short strings).
 inline constexpr std::size_t kControlSizeCap = 1024;
 
-/// What became of one message (an OutputBatch): dropped whole before its samples are looked at,
+/// What became of one message (an OutputBatchMsg): dropped whole before its samples are looked at,
 /// or sample by sample.
 struct OutputVerdict {
   int slot = -1;                       ///< incoming link (AgentNode::links()); -1: no in-neighbour's key
@@ -68,7 +68,7 @@ class OutputValidator {
 
  private:
   /// Every check of one parsed sample; empty when it is acceptable on `link`.
-  std::optional<SampleReject> check_fields(const AgentOutput& m, const IncomingLink& link, std::uint32_t key) const;
+  std::optional<SampleReject> check_fields(const AgentOutputMsg& m, const IncomingLink& link, std::uint32_t key) const;
   /// Counts and maybe logs one drop, into `verdict`.
   void drop(OutputVerdict& verdict, SampleReject reason, std::uint32_t key, std::size_t size);
 
@@ -80,7 +80,7 @@ class OutputValidator {
   int reference_size_;  ///< m + 2 with operator.followers.share, else 0
   RejectCounts<SampleReject> unattributed_;
   RejectLog<SampleReject> log_;
-  OutputBatch message_;  ///< reused: parsing does not allocate once warm
+  OutputBatchMsg message_;  ///< reused: parsing does not allocate once warm
   std::array<AcceptedOutput, kMaxOutputBatch> accepted_;
   std::size_t accepted_count_ = 0;
 };
@@ -98,11 +98,11 @@ class ControlValidator {
   ControlValidator(const Scenario& scenario, std::string run_id, bool realtime, std::FILE* log = stderr);
 
   /// @return true and fills `message` when it is acceptable; false when dropped (counted).
-  bool check(std::uint32_t key, std::span<const std::uint8_t> bytes, RunControl& message);
+  bool check(std::uint32_t key, std::span<const std::uint8_t> bytes, RunControlMsg& message);
   const RejectCounts<ControlReject>& rejected() const { return rejected_; }
 
  private:
-  std::optional<ControlReject> check_fields(std::uint32_t key, const RunControl& message) const;
+  std::optional<ControlReject> check_fields(std::uint32_t key, const RunControlMsg& message) const;
 
   const Scenario& scenario_;
   std::string run_id_;

@@ -1,7 +1,7 @@
 #pragma once
 // The coordinator's side of the operator (docs/operator.md): each text frame of the live page's
 // WebSocket, {"type":"operator","target":[x,y(,z)],"active":true|false}, is parsed and checked
-// here and becomes a RunControl OPERATOR for the leader, which applies the operator's link model
+// here and becomes a RunControlMsg OPERATOR for the leader, which applies the operator's link model
 // and the limits. A scripted operator (operator.script) feeds its frames through the same parse.
 
 #include <array>

@@ -17,7 +17,7 @@
 namespace tasksync {
 
 /// Per agent (scenario order): its final report, if it arrived.
-using AgentReports = std::vector<std::optional<wire::AgentReport>>;
+using AgentReports = std::vector<std::optional<wire::AgentReportMsg>>;
 
 /// Per link (scenario order): its statistics as its receiver reported them, with the count its
 /// sender reported sent (0 without the sender's report); nullopt without the receiver's report.

@@ -28,7 +28,7 @@ class TelemetryIntake final : public transport::Sink {
   /// One decoded step of a known agent, heard at `now`.
   void file(const StepTelemetry& step, StepAligner::SteadyClock::time_point now);
   /// One agent's final report, heard at `now`; one of an unknown agent is counted as invalid.
-  void report(const wire::AgentReport& report, StepAligner::SteadyClock::time_point now);
+  void report(const wire::AgentReportMsg& report, StepAligner::SteadyClock::time_point now);
 
   StepAligner& aligner() { return aligner_; }
   const StepAligner& aligner() const { return aligner_; }

@@ -16,19 +16,19 @@ namespace tasksync::wire {
 
 /// Reused buffers, so that encoding in the control step does not allocate once warm.
 struct Codec {
-  OutputBatch outputs;
-  Telemetry telemetry;
+  OutputBatchMsg outputs;
+  TelemetryMsg telemetry;
   std::vector<std::uint8_t> buffer;
 };
 
-/// The longest encoding of an AgentOutput of task dimension m: 41 + 16 m bytes (every varint at
+/// The longest encoding of an AgentOutputMsg of task dimension m: 41 + 16 m bytes (every varint at
 /// its longest, r and X packed), the heard list, and with a shared reference its m + 2 numbers
 /// (packed: tag, length, 8 (m + 2)).
 constexpr std::size_t max_output_bytes(int task_dim, bool shares_reference) {
   return 41 + 16 * static_cast<std::size_t>(task_dim) + 2 + 5 * static_cast<std::size_t>(kMaxIncomingLinks) +
          (shares_reference ? 2 + 8 * static_cast<std::size_t>(task_dim + 2) : 0);
 }
-/// The longest encoding of an OutputBatch of `samples` outputs: each with its tag and length.
+/// The longest encoding of an OutputBatchMsg of `samples` outputs: each with its tag and length.
 constexpr std::size_t max_batch_bytes(int task_dim, bool shares_reference, int samples) {
   return static_cast<std::size_t>(samples) * (max_output_bytes(task_dim, shares_reference) + 3);
 }
@@ -52,28 +52,29 @@ void append_step(const tasksync::StepTelemetry& step, Codec& codec);
 int batch_size(const Codec& codec);
 /// Serializes the batch and starts a new one.
 std::span<const std::uint8_t> encode_batch(Codec& codec);
-std::span<const std::uint8_t> encode_report(const AgentReport& report, Codec& codec);
-/// Parses Telemetry into codec.telemetry (a batch or a report). @return false if it does not parse.
+std::span<const std::uint8_t> encode_report(const AgentReportMsg& report, Codec& codec);
+/// Parses TelemetryMsg into codec.telemetry (a batch or a report). @return false if it does not parse.
 bool parse_telemetry(std::span<const std::uint8_t> bytes, Codec& codec);
 /// Copies one step of a parsed batch, checked against the scenario's agent (sizes, finite numbers,
 /// step range; `graph` is the scenario's). @return false when it does not fit.
-bool decode_step(const wire::StepTelemetry& message, const Scenario& scenario, const CommunicationGraph& graph,
+bool decode_step(const wire::StepTelemetryMsg& message, const Scenario& scenario, const CommunicationGraph& graph,
                  tasksync::StepTelemetry& out);
 
-/// An operator command to and from the wire (RunControl OPERATOR). get_command checks sizes and
+/// An operator command to and from the wire (RunControlMsg OPERATOR). get_command checks sizes and
 /// the send time; a non-finite target passes, for the leader to drop and count.
-void put_command(const tasksync::OperatorCommand& command, wire::OperatorCommand& out);
-bool get_command(const wire::OperatorCommand& message, int task_dim, tasksync::OperatorCommand& out);
+void put_command(const tasksync::OperatorCommand& command, wire::OperatorCommandMsg& out);
+bool get_command(const wire::OperatorCommandMsg& message, int task_dim, tasksync::OperatorCommand& out);
 /// The leader's operator step in its telemetry.
-void put_operator_step(const OperatorReceipt& receipt, const tasksync::OperatorCounts& counts, wire::OperatorStep& out);
+void put_operator_step(const OperatorReceipt& receipt, const tasksync::OperatorCounts& counts,
+                       wire::OperatorStepMsg& out);
 
-std::vector<std::uint8_t> encode_control(const RunControl& control);
+std::vector<std::uint8_t> encode_control(const RunControlMsg& control);
 /// The envelope key of a coordinator's message on the control topic: 0, but an operator command
 /// is keyed by its leader's id, an instance of its own. The topic keeps the newest sample per key
 /// (transient-local, keep-last 1), and that of key 0 must stay START (or STOP) for an agent that
 /// joins late, while the operator's commands keep coming.
-std::uint32_t control_key(const RunControl& control);
-bool decode_control(std::span<const std::uint8_t> bytes, RunControl& control);
+std::uint32_t control_key(const RunControlMsg& control);
+bool decode_control(std::span<const std::uint8_t> bytes, RunControlMsg& control);
 
 /// Writes `counts` as {reason: count} into a report's map field (read back with add_named).
 template <typename Reason>
@@ -86,16 +87,16 @@ void put_counts(const RejectCounts<Reason>& counts, google::protobuf::Map<std::s
 
 /// A link's statistics, to and from the wire form an agent's report carries (`sent` is the
 /// sender's to report, so it stays out).
-void put_link(const LinkResult& result, wire::LinkStats& out);
-LinkResult get_link(const wire::LinkStats& stats);
+void put_link(const LinkResult& result, wire::LinkStatsMsg& out);
+LinkResult get_link(const wire::LinkStatsMsg& stats);
 
 /// The runtime's enums to and from the wire's (the values agree: static_asserts in wire.cpp).
-wire::StepStatus to_wire(tasksync::StepStatus status);
-tasksync::StepStatus from_wire(wire::StepStatus status);
-wire::LinkEvent::Kind to_wire(tasksync::LinkEvent::Kind kind);
-tasksync::LinkEvent::Kind from_wire(wire::LinkEvent::Kind kind);
-wire::LinkEvent::Cause to_wire(DropCause cause);
-DropCause from_wire(wire::LinkEvent::Cause cause);
+wire::StepStatusMsg to_wire(tasksync::StepStatus status);
+tasksync::StepStatus from_wire(wire::StepStatusMsg status);
+wire::LinkEventMsg::Kind to_wire(tasksync::LinkEvent::Kind kind);
+tasksync::LinkEvent::Kind from_wire(wire::LinkEventMsg::Kind kind);
+wire::LinkEventMsg::Cause to_wire(DropCause cause);
+DropCause from_wire(wire::LinkEventMsg::Cause cause);
 
 /// The scenario index of agent `id`, or -1.
 int agent_index(const Scenario& scenario, std::uint32_t id);

@@ -31,7 +31,7 @@ inline constexpr int kMaxIncomingLinks = 16;
 /// the leader's time of it [s]]. Empty when the scenario does not share it.
 using VecRef = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskDim + 2, 1>;
 
-/// What an agent publishes every control step (the wire's AgentOutput).
+/// What an agent publishes every control step (the wire's AgentOutputMsg).
 struct OutputSample {
   int sender = 0;          ///< agent id
   long step = 0;           ///< control step index k

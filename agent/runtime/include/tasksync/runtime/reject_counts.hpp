@@ -11,12 +11,12 @@
 
 namespace tasksync {
 
-/// Why an agent output sample (AgentOutput) was dropped, in the order the checks run.
+/// Why an agent output sample (AgentOutputMsg) was dropped, in the order the checks run.
 enum class SampleReject {
   kUnknownSender,   ///< the envelope key is no agent of the scenario
   kNotNeighbour,    ///< an agent, but with no link to this one
   kOversized,       ///< more bytes than the size cap: not parsed
-  kMalformed,       ///< does not parse as AgentOutput
+  kMalformed,       ///< does not parse as AgentOutputMsg
   kSenderMismatch,  ///< the payload names another sender than the envelope key
   kWrongDimension,  ///< r or X does not have the task dimension m, or the reference m + 2 (docs/operator.md)
   kNonFinite,       ///< NaN or Inf in the send time, r, X or the reference
@@ -29,10 +29,10 @@ enum class SampleReject {
   kCount
 };
 
-/// Why a run-control message (RunControl) was dropped.
+/// Why a run-control message (RunControlMsg) was dropped.
 enum class ControlReject {
   kOversized,       ///< more bytes than the size cap: not parsed
-  kMalformed,       ///< does not parse as RunControl
+  kMalformed,       ///< does not parse as RunControlMsg
   kUnknownKind,     ///< no kind of the run protocol
   kWrongRun,        ///< another run id
   kWrongSender,     ///< a coordinator's kind not keyed 0 (OPERATOR: its leader), or an agent's keyed 0

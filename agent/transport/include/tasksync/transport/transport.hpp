@@ -13,12 +13,12 @@
 namespace tasksync::transport {
 
 enum class Channel {
-  kOutput = 0,     ///< AgentOutput, keyed by sender: r_i every step
-  kTelemetry = 1,  ///< Telemetry, keyed by agent: to the coordinator
-  kControl = 2,    ///< RunControl from the coordinator: START / STOP / CLOCK_PROBE / OPERATOR
-  /// RunControl from the agents: READY / RUNNING / CLOCK_REPLY, read by the coordinator only. Apart
-  /// from kControl so that no agent reads (nor is matched with) any other agent's: one shared
-  /// topic made N^2 reliable writer-reader pairs (docs/transport.md).
+  kOutput = 0,     ///< OutputBatchMsg, keyed by sender: r_i every step
+  kTelemetry = 1,  ///< TelemetryMsg, keyed by agent: to the coordinator
+  kControl = 2,    ///< RunControlMsg from the coordinator: START / STOP / CLOCK_PROBE / OPERATOR
+  /// RunControlMsg from the agents: READY / RUNNING / CLOCK_REPLY, read by the coordinator only.
+  /// Apart from kControl so that no agent reads (nor is matched with) any other agent's: one
+  /// shared topic made N^2 reliable writer-reader pairs (docs/transport.md).
   kStatus = 3,
 };
 inline constexpr int kChannelCount = 4;
