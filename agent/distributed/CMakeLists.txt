@@ -5,7 +5,7 @@ add_library(tasksync_wire
   src/input_validator.cpp)
 add_library(tasksync::wire ALIAS tasksync_wire)
 target_include_directories(tasksync_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tasksync_wire PUBLIC tasksync::runtime tasksync::proto tasksync::log)
+target_link_libraries(tasksync_wire PUBLIC tasksync::runtime tasksync::transport tasksync::proto tasksync::log)
 
 # The live page (docs/live-view.md), embedded in the binary so that any install serves it offline;
 # editing it re-runs CMake.

@@ -49,10 +49,23 @@ TEST_F(RunSummaryTest, LinksCarryTheReceiversAccountAndTheSendersCount) {
     ++reported;
     EXPECT_EQ(s_.agents[s_.links[l].from].id, 1);
     EXPECT_EQ(s_.agents[s_.links[l].to].id, 2);
-    EXPECT_EQ(links[l]->received, 990);
-    EXPECT_EQ(links[l]->sent, 1000);
+    EXPECT_EQ(links[l]->result.received, 990);
+    EXPECT_EQ(links[l]->result.sent, 1000);
   }
   EXPECT_EQ(reported, 1);
+}
+
+// DDS's counts of a sender are the transport's: the process layer adds them to each link whose
+// receiver reported, and to no other.
+TEST_F(RunSummaryTest, ReportedLinksCarryWhatDdsCountedOfTheirSender) {
+  end_.senders.resize(s_.links.size());
+  end_.senders[1] = transport::SenderCounters{1, 2, 3};
+  const RunSummary summary = summarize();
+  ASSERT_EQ(summary.additions.links.size(), s_.links.size());
+  EXPECT_EQ(summary.additions.links[1]["dds_deadline_missed"], 1);
+  EXPECT_EQ(summary.additions.links[1]["dds_liveliness_lost"], 2);
+  EXPECT_EQ(summary.additions.links[1]["dds_arrivals_overflowed"], 3);
+  EXPECT_FALSE(summary.additions.links[0].contains("dds_deadline_missed"));
 }
 
 TEST_F(RunSummaryTest, ARestartedCoordinatorMarksWhatItNeverSawAndWarns) {

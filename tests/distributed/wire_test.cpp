@@ -75,12 +75,11 @@ TEST(Wire, LinkStatisticsRoundTrip) {
   r.health.events = {{LinkEvent::Kind::kDeadlineMissed, 1.5, DropCause::kNone},
                      {LinkEvent::Kind::kDropped, 1.75, DropCause::kPeer},
                      {LinkEvent::Kind::kReadmitted, 3.0, DropCause::kNone}};
-  r.dds = LinkResult::Dds{7, 8, 9};
 
   wire::LinkStatsMsg stats;
-  wire::put_link(r, stats);
+  wire::put_link({r, {7, 8, 9}}, stats);
   EXPECT_EQ(stats.invalid(), 5u);
-  const LinkResult back = wire::get_link(wire::LinkStatsMsg(stats));
+  const auto [back, sender] = wire::get_link(wire::LinkStatsMsg(stats));
   EXPECT_EQ(back.sent, 0);
   EXPECT_EQ(back.received, 17);
   EXPECT_EQ(back.late_dropped, 3);
@@ -109,15 +108,14 @@ TEST(Wire, LinkStatisticsRoundTrip) {
     EXPECT_EQ(back.health.events[i].t, r.health.events[i].t) << i;
     EXPECT_EQ(back.health.events[i].cause, r.health.events[i].cause) << i;
   }
-  ASSERT_TRUE(back.dds.has_value());
-  EXPECT_EQ(back.dds->deadline_missed, 7);
-  EXPECT_EQ(back.dds->liveliness_lost, 8);
-  EXPECT_EQ(back.dds->arrivals_overflowed, 9);
+  EXPECT_EQ(sender.deadline_missed, 7);
+  EXPECT_EQ(sender.liveliness_lost, 8);
+  EXPECT_EQ(sender.arrivals_overflowed, 9);
 
   // An event of a kind or cause this build does not know is left out, not cast.
   stats.mutable_health()->mutable_events(0)->set_kind(static_cast<wire::LinkEventMsg::Kind>(9));
   stats.mutable_health()->mutable_events(1)->set_cause(static_cast<wire::LinkEventMsg::Cause>(-1));
-  EXPECT_EQ(wire::get_link(stats).health.events.size(), 1u);
+  EXPECT_EQ(wire::get_link(stats).result.health.events.size(), 1u);
 }
 
 TEST(Wire, ControlRoundTrip) {

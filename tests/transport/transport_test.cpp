@@ -134,7 +134,7 @@ TEST(MemoryTransport, SubscriptionsMatchesAndThePeersHook) {
   EXPECT_EQ(hook_runs, 2);
   for (const auto& [key, bytes] : got.got) EXPECT_NE(key, 3u);
   EXPECT_TRUE(agent->sender_status(1).alive);
-  agent->set_sender_status(1, {false, 0, 1});
+  agent->set_sender_status(1, {false, {0, 1}});
   EXPECT_FALSE(agent->sender_status(1).alive);
   EXPECT_THROW(agent->sender_status(2), std::out_of_range);
 }
@@ -350,10 +350,10 @@ TEST(DdsTransport, ArrivalQueueKeepsTheNewestAndCountsTheOverflow) {
   const auto waited_from = std::chrono::steady_clock::now();
   reader.wait(std::chrono::seconds(20));
   EXPECT_LT(std::chrono::steady_clock::now() - waited_from, std::chrono::seconds(10)) << "wait() missed the arrivals";
-  for (int tries = 0; tries < 200 && reader.sender_status(0).arrivals_overflowed < kExtra; ++tries) {
+  for (int tries = 0; tries < 200 && reader.sender_status(0).counters.arrivals_overflowed < kExtra; ++tries) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  EXPECT_EQ(reader.sender_status(0).arrivals_overflowed, kExtra);
+  EXPECT_EQ(reader.sender_status(0).counters.arrivals_overflowed, kExtra);
   Collect got;
   for (int tries = 0; tries < 200 && got.got.size() < static_cast<std::size_t>(kRealtimeOutputDepth); ++tries) {
     reader.take(Channel::kOutput, got);

@@ -347,13 +347,13 @@ std::string AgentProcess::lost_neighbour() {
   const double now = static_cast<double>(monotonic_ns()) * 1e-9;
   for (std::size_t slot = 0; slot < lost_since_.size(); ++slot) {
     const transport::SenderStatus status = net_.sender_status(slot);
-    if (status.alive || status.liveliness_lost == 0) {
+    if (status.alive || status.counters.liveliness_lost == 0) {
       lost_since_[slot] = -1.0;
     } else if (lost_since_[slot] < 0.0) {
       lost_since_[slot] = now;
     } else if (now - lost_since_[slot] > kVirtualLostGrace) {
       return "neighbour " + std::to_string(node_->links()[slot].sender()) + " is gone (DDS liveliness lost " +
-             std::to_string(status.liveliness_lost) + " time(s))";
+             std::to_string(status.counters.liveliness_lost) + " time(s))";
     }
   }
   return "";
@@ -382,13 +382,10 @@ void AgentProcess::fill_report() {
   for (std::size_t slot = 0; slot < node_->links().size(); ++slot) {
     senders_[slot] = net_.sender_status(slot);  // the virtual clock reads it only here
     const IncomingLink& link = node_->links()[slot];
-    LinkResult result = link.result();
-    result.dds = LinkResult::Dds{senders_[slot].deadline_missed, senders_[slot].liveliness_lost,
-                                 senders_[slot].arrivals_overflowed};
     wire::LinkStatsMsg* stats = report_.add_links();
     stats->set_from(static_cast<std::uint32_t>(link.sender()));
     stats->set_to(static_cast<std::uint32_t>(id_));
-    wire::put_link(result, *stats);
+    wire::put_link({link.result(), senders_[slot].counters}, *stats);
   }
   if (realtime_) {
     wire::LoopStatsMsg* loop = report_.mutable_loop();

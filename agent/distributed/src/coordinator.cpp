@@ -255,10 +255,13 @@ void Coordinator::stop() {
 
 int Coordinator::summarize(SteadyClock::time_point wall_start) {
   const auto links = reported_links(s_, telemetry_.reports());
-  for (std::size_t l = 0; l < links.size(); ++l) {
-    if (links[l]) recorder_.set_link_result(static_cast<int>(l), *links[l]);
-  }
   RunEnd end;
+  end.senders.resize(links.size());
+  for (std::size_t l = 0; l < links.size(); ++l) {
+    if (!links[l]) continue;
+    recorder_.set_link_result(static_cast<int>(l), links[l]->result);
+    end.senders[l] = links[l]->sender;
+  }
   end.clock = options_.clock;
   end.run_id = options_.run_id;
   end.status = status_;

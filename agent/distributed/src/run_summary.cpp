@@ -1,7 +1,5 @@
 #include "tasksync/distributed/run_summary.hpp"
 
-#include "tasksync/distributed/wire.hpp"
-
 namespace tasksync {
 namespace {
 
@@ -52,6 +50,18 @@ void add_report_keys(const AgentReports& reports, const RejectCounts<ControlReje
   keys["telemetry_unsent"] = telemetry_unsent;
 }
 
+/// Each reported link's `dds_*` keys: the transport's counts, so the runtime's RunMetrics, which
+/// knows no DDS, leaves them to this layer.
+void add_sender_keys(const RunEnd& end, SummaryAdditions& additions) {
+  for (std::size_t k = 0; k < end.senders.size(); ++k) {
+    if (!end.senders[k]) continue;
+    const transport::SenderCounters& c = *end.senders[k];
+    additions.links[k].update({{"dds_deadline_missed", c.deadline_missed},
+                               {"dds_liveliness_lost", c.liveliness_lost},
+                               {"dds_arrivals_overflowed", c.arrivals_overflowed}});
+  }
+}
+
 /// summary.json's `telemetry_gaps`: per agent id with a gap, its [from, to] intervals.
 nlohmann::json gap_keys(const Scenario& s, const RunEnd& end, std::vector<std::string>& warnings) {
   nlohmann::json gaps = nlohmann::json::object();
@@ -70,17 +80,17 @@ nlohmann::json gap_keys(const Scenario& s, const RunEnd& end, std::vector<std::s
 
 }  // namespace
 
-std::vector<std::optional<LinkResult>> reported_links(const Scenario& scenario, const AgentReports& reports) {
-  std::vector<std::optional<LinkResult>> out(scenario.links.size());
+std::vector<std::optional<wire::LinkReport>> reported_links(const Scenario& scenario, const AgentReports& reports) {
+  std::vector<std::optional<wire::LinkReport>> out(scenario.links.size());
   for (const auto& report : reports) {
     if (!report) continue;
     for (const wire::LinkStatsMsg& l : report->links()) {
       const int link = link_index(scenario, l.from(), l.to());
       if (link < 0) continue;
-      LinkResult result = wire::get_link(l);
+      wire::LinkReport reported = wire::get_link(l);
       const auto& sender = reports[scenario.links[link].from];
-      result.sent = sender ? static_cast<long>(sender->sent()) : 0;
-      out[link] = result;
+      reported.result.sent = sender ? static_cast<long>(sender->sent()) : 0;
+      out[link] = reported;
     }
   }
   return out;
@@ -100,6 +110,7 @@ RunSummary summarize_run(const Scenario& scenario, const RunEnd& end, const Agen
   if (end.clock == Clock::kRealtime && end.start_wall_ns > 0) keys["start_wall_time"] = end.start_wall_ns * 1e-9;
   add_report_keys(reports, end.control_rejected, keys, out.warnings);
   out.additions = clock_summary(scenario, end.clocks, end.probed, links, out.warnings);
+  add_sender_keys(end, out.additions);
   keys["telemetry_gaps"] = gap_keys(scenario, end, out.warnings);
   keys["live_graph"] = live_graph.to_json();
   keys["coordinator_gap"] = nullptr;

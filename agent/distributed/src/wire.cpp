@@ -1,7 +1,9 @@
 #include "tasksync/distributed/wire.hpp"
 
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <variant>
 
 namespace tasksync::wire {
 namespace {
@@ -23,6 +25,80 @@ bool get(const google::protobuf::RepeatedField<double>& field, int size, Vec& ou
   }
   return true;
 }
+
+/// A member of a domain struct and the number of the message field that carries it: the codec's
+/// one spelling of a field, read by put_fields and get_fields alike. Counts travel as uint64,
+/// numbers as double (Protobuf's reflection checks the field's type).
+template <typename Struct>
+struct FieldOf {
+  std::variant<long Struct::*, double Struct::*> member;
+  int number;
+};
+
+template <typename Struct, std::size_t N>
+void put_fields(const Struct& from, const std::array<FieldOf<Struct>, N>& fields, google::protobuf::Message& to) {
+  const google::protobuf::Reflection& reflection = *to.GetReflection();
+  for (const auto& [member, number] : fields) {
+    const google::protobuf::FieldDescriptor* field = to.GetDescriptor()->FindFieldByNumber(number);
+    if (const auto* count = std::get_if<long Struct::*>(&member)) {
+      reflection.SetUInt64(&to, field, static_cast<std::uint64_t>(from.**count));
+    } else {
+      reflection.SetDouble(&to, field, from.*std::get<double Struct::*>(member));
+    }
+  }
+}
+
+template <typename Struct, std::size_t N>
+void get_fields(const google::protobuf::Message& from, const std::array<FieldOf<Struct>, N>& fields, Struct& to) {
+  const google::protobuf::Reflection& reflection = *from.GetReflection();
+  for (const auto& [member, number] : fields) {
+    const google::protobuf::FieldDescriptor* field = from.GetDescriptor()->FindFieldByNumber(number);
+    if (const auto* count = std::get_if<long Struct::*>(&member)) {
+      to.**count = static_cast<long>(reflection.GetUInt64(from, field));
+    } else {
+      to.*std::get<double Struct::*>(member) = reflection.GetDouble(from, field);
+    }
+  }
+}
+
+const std::array<FieldOf<LinkResult>, 14> kLinkFields{{
+    {&LinkResult::received, LinkStatsMsg::kReceivedFieldNumber},
+    {&LinkResult::late_dropped, LinkStatsMsg::kLateDroppedFieldNumber},
+    {&LinkResult::duplicates, LinkStatsMsg::kDuplicatesFieldNumber},
+    {&LinkResult::reordered, LinkStatsMsg::kReorderedFieldNumber},
+    {&LinkResult::delay_p50, LinkStatsMsg::kDelayP50FieldNumber},
+    {&LinkResult::delay_p99, LinkStatsMsg::kDelayP99FieldNumber},
+    {&LinkResult::delay_max, LinkStatsMsg::kDelayMaxFieldNumber},
+    {&LinkResult::latency_p50, LinkStatsMsg::kLatencyP50FieldNumber},
+    {&LinkResult::latency_p99, LinkStatsMsg::kLatencyP99FieldNumber},
+    {&LinkResult::latency_max, LinkStatsMsg::kLatencyMaxFieldNumber},
+    {&LinkResult::effective_p50, LinkStatsMsg::kEffectiveP50FieldNumber},
+    {&LinkResult::effective_max, LinkStatsMsg::kEffectiveMaxFieldNumber},
+    {&LinkResult::effective_rate_max, LinkStatsMsg::kEffectiveRateMaxFieldNumber},
+    {&LinkResult::gaps, LinkStatsMsg::kGapsFieldNumber},
+}};
+const std::array<FieldOf<LinkResult::Health>, 6> kHealthFields{{
+    {&LinkResult::Health::deadline_missed, LinkHealthMsg::kDeadlineMissedFieldNumber},
+    {&LinkResult::Health::recovered, LinkHealthMsg::kRecoveredFieldNumber},
+    {&LinkResult::Health::dropped, LinkHealthMsg::kDroppedFieldNumber},
+    {&LinkResult::Health::readmitted, LinkHealthMsg::kReadmittedFieldNumber},
+    {&LinkResult::Health::dropped_seconds, LinkHealthMsg::kDroppedSecondsFieldNumber},
+    {&LinkResult::Health::events_total, LinkHealthMsg::kEventsTotalFieldNumber},
+}};
+const std::array<FieldOf<transport::SenderCounters>, 3> kSenderFields{{
+    {&transport::SenderCounters::deadline_missed, LinkHealthMsg::kDdsDeadlineMissedFieldNumber},
+    {&transport::SenderCounters::liveliness_lost, LinkHealthMsg::kDdsLivelinessLostFieldNumber},
+    {&transport::SenderCounters::arrivals_overflowed, LinkHealthMsg::kDdsArrivalsOverflowedFieldNumber},
+}};
+const std::array<FieldOf<tasksync::OperatorCounts>, 7> kOperatorCountFields{{
+    {&tasksync::OperatorCounts::received, OperatorCountsMsg::kReceivedFieldNumber},
+    {&tasksync::OperatorCounts::lost, OperatorCountsMsg::kLostFieldNumber},
+    {&tasksync::OperatorCounts::applied, OperatorCountsMsg::kAppliedFieldNumber},
+    {&tasksync::OperatorCounts::nonfinite, OperatorCountsMsg::kNonfiniteFieldNumber},
+    {&tasksync::OperatorCounts::flood, OperatorCountsMsg::kFloodFieldNumber},
+    {&tasksync::OperatorCounts::clamped, OperatorCountsMsg::kClampedFieldNumber},
+    {&tasksync::OperatorCounts::rate_limited, OperatorCountsMsg::kRateLimitedFieldNumber},
+}};
 
 std::span<const std::uint8_t> serialize(const google::protobuf::MessageLite& message, Codec& codec) {
   codec.buffer.resize(message.ByteSizeLong());
@@ -139,14 +215,7 @@ void put_operator_step(const OperatorReceipt& r, const tasksync::OperatorCounts&
   out.set_clamped(r.clamped);
   out.set_rate_limited(r.rate_limited);
   out.set_wall_applied_ns(r.wall_applied_ns);
-  wire::OperatorCountsMsg& counts = *out.mutable_counts();
-  counts.set_received(c.received);
-  counts.set_lost(c.lost);
-  counts.set_applied(c.applied);
-  counts.set_nonfinite(c.nonfinite);
-  counts.set_flood(c.flood);
-  counts.set_clamped(c.clamped);
-  counts.set_rate_limited(c.rate_limited);
+  put_fields(c, kOperatorCountFields, *out.mutable_counts());
 }
 
 /// The operator step of the leader's telemetry; false when it does not fit.
@@ -167,10 +236,7 @@ bool get_operator_step(const wire::OperatorStepMsg& m, int task_dim, OperatorRec
   r.clamped = m.clamped();
   r.rate_limited = m.rate_limited();
   r.wall_applied_ns = m.wall_applied_ns();
-  const wire::OperatorCountsMsg& counts = m.counts();
-  c = {static_cast<long>(counts.received()), static_cast<long>(counts.lost()),  static_cast<long>(counts.applied()),
-       static_cast<long>(counts.nonfinite()), static_cast<long>(counts.flood()),  static_cast<long>(counts.clamped()),
-       static_cast<long>(counts.rate_limited())};
+  get_fields(m.counts(), kOperatorCountFields, c);
   return true;
 }
 
@@ -244,75 +310,36 @@ bool decode_control(std::span<const std::uint8_t> bytes, RunControlMsg& control)
          control.kind() != RunControlMsg::KIND_UNSPECIFIED;
 }
 
-void put_link(const LinkResult& r, wire::LinkStatsMsg& out) {
-  out.set_received(r.received);
-  out.set_late_dropped(r.late_dropped);
-  out.set_duplicates(r.duplicates);
-  out.set_reordered(r.reordered);
+void put_link(const LinkReport& link, wire::LinkStatsMsg& out) {
+  const LinkResult& r = link.result;
+  put_fields(r, kLinkFields, out);
   out.set_invalid(r.invalid.total());
   put_counts(r.invalid, *out.mutable_invalid_by_reason());
-  out.set_delay_p50(r.delay_p50);
-  out.set_delay_p99(r.delay_p99);
-  out.set_delay_max(r.delay_max);
-  out.set_latency_p50(r.latency_p50);
-  out.set_latency_p99(r.latency_p99);
-  out.set_latency_max(r.latency_max);
-  out.set_effective_p50(r.effective_p50);
-  out.set_effective_max(r.effective_max);
-  out.set_effective_rate_max(r.effective_rate_max);
-  out.set_gaps(r.gaps);
   wire::LinkHealthMsg& h = *out.mutable_health();
-  h.set_deadline_missed(r.health.deadline_missed);
-  h.set_recovered(r.health.recovered);
-  h.set_dropped(r.health.dropped);
-  h.set_readmitted(r.health.readmitted);
-  h.set_dropped_seconds(r.health.dropped_seconds);
-  h.set_events_total(r.health.events_total);
+  put_fields(r.health, kHealthFields, h);
   for (const tasksync::LinkEvent& e : r.health.events) {
     wire::LinkEventMsg& event = *h.add_events();
     event.set_kind(to_wire(e.kind));
     event.set_t(e.t);
     event.set_cause(to_wire(e.cause));
   }
-  if (r.dds) {
-    h.set_dds_deadline_missed(r.dds->deadline_missed);
-    h.set_dds_liveliness_lost(r.dds->liveliness_lost);
-    h.set_dds_arrivals_overflowed(r.dds->arrivals_overflowed);
-  }
+  put_fields(link.sender, kSenderFields, h);
 }
 
-LinkResult get_link(const wire::LinkStatsMsg& l) {
-  LinkResult r;
-  r.received = static_cast<long>(l.received());
-  r.late_dropped = static_cast<long>(l.late_dropped());
-  r.duplicates = static_cast<long>(l.duplicates());
-  r.reordered = static_cast<long>(l.reordered());
+LinkReport get_link(const wire::LinkStatsMsg& l) {
+  LinkReport out;
+  LinkResult& r = out.result;
+  get_fields(l, kLinkFields, r);
   r.invalid.add_named(l.invalid_by_reason());
-  r.delay_p50 = l.delay_p50();
-  r.delay_p99 = l.delay_p99();
-  r.delay_max = l.delay_max();
-  r.latency_p50 = l.latency_p50();
-  r.latency_p99 = l.latency_p99();
-  r.latency_max = l.latency_max();
-  r.effective_p50 = l.effective_p50();
-  r.effective_max = l.effective_max();
-  r.effective_rate_max = l.effective_rate_max();
-  r.gaps = static_cast<long>(l.gaps());
   const wire::LinkHealthMsg& h = l.health();
-  r.health.deadline_missed = static_cast<long>(h.deadline_missed());
-  r.health.recovered = static_cast<long>(h.recovered());
-  r.health.dropped = static_cast<long>(h.dropped());
-  r.health.readmitted = static_cast<long>(h.readmitted());
-  r.health.dropped_seconds = h.dropped_seconds();
-  r.health.events_total = static_cast<long>(h.events_total());
+  get_fields(h, kHealthFields, r.health);
   for (const wire::LinkEventMsg& e : h.events()) {
     // Telemetry comes from authenticated agents; out-of-range enums still must not index arrays.
     if (!wire::LinkEventMsg::Kind_IsValid(e.kind()) || !wire::LinkEventMsg::Cause_IsValid(e.cause())) continue;
     r.health.events.push_back({from_wire(e.kind()), e.t(), from_wire(e.cause())});
   }
-  r.dds = LinkResult::Dds{static_cast<long>(h.dds_deadline_missed()), static_cast<long>(h.dds_liveliness_lost()),
-                          static_cast<long>(h.dds_arrivals_overflowed())};
-  return r;
+  get_fields(h, kSenderFields, out.sender);
+  return out;
 }
 
 }  // namespace tasksync::wire

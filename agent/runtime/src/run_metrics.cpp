@@ -179,11 +179,6 @@ nlohmann::json RunMetrics::summary() const {
                            {"invalid_by_reason", l.invalid.to_json()},
                            {"reordered", l.reordered},
                            {"health", health_json(l.health)}};
-    if (l.dds) {
-      link["dds_deadline_missed"] = l.dds->deadline_missed;
-      link["dds_liveliness_lost"] = l.dds->liveliness_lost;
-      link["dds_arrivals_overflowed"] = l.dds->arrivals_overflowed;
-    }
     links.push_back(link);
   }
   return {{"agents", agents},

@@ -409,7 +409,7 @@ DdsTransport::DdsTransport(const DdsOptions& o) : e_(std::make_unique<Entities>(
   }
   if (security_log) security_log->pass_on();
   // Not alive until a writer is matched and asserts its liveliness.
-  e_->senders.assign(e_->readers[static_cast<int>(Channel::kOutput)].size(), SenderStatus{false, 0, 0});
+  e_->senders.assign(e_->readers[static_cast<int>(Channel::kOutput)].size(), SenderStatus{false, {}});
 }
 
 DdsTransport::~DdsTransport() {
@@ -540,12 +540,12 @@ SenderStatus DdsTransport::sender_status(std::size_t subscription) {
   dds_liveliness_changed_status_t liveliness;
   check(dds_get_liveliness_changed_status(reader, &liveliness), "get_liveliness_changed_status");
   const bool alive = liveliness.alive_count > 0;
-  if (s.alive && !alive) ++s.liveliness_lost;
+  if (s.alive && !alive) ++s.counters.liveliness_lost;
   s.alive = alive;
   dds_requested_deadline_missed_status_t deadline;
   check(dds_get_requested_deadline_missed_status(reader, &deadline), "get_requested_deadline_missed_status");
-  s.deadline_missed = static_cast<long>(deadline.total_count);
-  if (!e_->arrivals.empty()) s.arrivals_overflowed = e_->arrivals[subscription].overflowed();
+  s.counters.deadline_missed = static_cast<long>(deadline.total_count);
+  if (!e_->arrivals.empty()) s.counters.arrivals_overflowed = e_->arrivals[subscription].overflowed();
   return s;
 }
 

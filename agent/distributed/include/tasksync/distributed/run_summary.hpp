@@ -12,6 +12,7 @@
 #include "tasksync/distributed/clock_sync.hpp"
 #include "tasksync/distributed/live_graph.hpp"
 #include "tasksync/distributed/process_options.hpp"
+#include "tasksync/distributed/wire.hpp"
 #include "tasksync/runtime/run_recorder.hpp"
 
 namespace tasksync {
@@ -21,7 +22,7 @@ using AgentReports = std::vector<std::optional<wire::AgentReportMsg>>;
 
 /// Per link (scenario order): its statistics as its receiver reported them, with the count its
 /// sender reported sent (0 without the sender's report); nullopt without the receiver's report.
-std::vector<std::optional<LinkResult>> reported_links(const Scenario& scenario, const AgentReports& reports);
+std::vector<std::optional<wire::LinkReport>> reported_links(const Scenario& scenario, const AgentReports& reports);
 
 /// What the coordinator knows of a run once it ended.
 struct RunEnd {
@@ -34,6 +35,9 @@ struct RunEnd {
   std::optional<long> resumed_at;  ///< a restarted coordinator: the first step it recorded
   long telemetry_invalid = 0, telemetry_dropped = 0;
   RejectCounts<ControlReject> control_rejected;  ///< run-control messages the coordinator dropped
+  /// Per link (scenario order): what DDS counted of its sender, as its receiver reported it
+  /// (reported_links); nullopt without the receiver's report.
+  std::vector<std::optional<transport::SenderCounters>> senders;
   std::vector<ClockEstimate> clocks;             ///< per agent (scenario order)
   /// Per agent (scenario order): the [from, to] control times recorded without it [s].
   std::vector<std::vector<std::pair<double, double>>> gaps;
@@ -41,7 +45,7 @@ struct RunEnd {
 
 struct RunSummary {
   nlohmann::json run_keys;      ///< for RunRecorder::finish
-  SummaryAdditions additions;   ///< the clock keys inside agents and links
+  SummaryAdditions additions;   ///< the clock keys inside agents and links, and links' dds_* keys
   std::vector<std::string> warnings;  ///< also under run_keys["warnings"], to print
 };
 

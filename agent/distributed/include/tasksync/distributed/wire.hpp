@@ -11,6 +11,7 @@
 
 #include "tasksync.pb.h"
 #include "tasksync/runtime/agent_node.hpp"
+#include "tasksync/transport/transport.hpp"
 
 namespace tasksync::wire {
 
@@ -85,10 +86,14 @@ void put_counts(const RejectCounts<Reason>& counts, google::protobuf::Map<std::s
   }
 }
 
-/// A link's statistics, to and from the wire form an agent's report carries (`sent` is the
-/// sender's to report, so it stays out).
-void put_link(const LinkResult& result, wire::LinkStatsMsg& out);
-LinkResult get_link(const wire::LinkStatsMsg& stats);
+/// One incoming link as its receiver's report carries it: the link's statistics (`sent` is the
+/// sender's to report, so it stays out) and what the middleware counted of the sender.
+struct LinkReport {
+  LinkResult result;
+  transport::SenderCounters sender;
+};
+void put_link(const LinkReport& link, wire::LinkStatsMsg& out);
+LinkReport get_link(const wire::LinkStatsMsg& stats);
 
 /// The runtime's enums to and from the wire's (the values agree: static_asserts in wire.cpp).
 wire::StepStatusMsg to_wire(tasksync::StepStatus status);

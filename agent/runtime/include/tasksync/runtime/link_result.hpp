@@ -3,10 +3,10 @@
 // statistics. IncomingLink::result() makes it, an agent process's report carries it
 // (wire::put_link / wire::get_link), and RunMetrics writes it as summary.json's `links[]`
 // (names and meanings: DESIGN.md, "Contract the user sees"; docs/reliability.md for `health`).
+// What DDS counted of the sender is the transport's (transport::SenderCounters), beside it.
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <vector>
 
 #include "tasksync/runtime/link_health.hpp"
@@ -41,17 +41,6 @@ struct LinkResult {
     std::vector<LinkEvent> events;  ///< the first LinkHealth::kMaxEvents
     long events_total = 0;
   } health;
-
-  /// What the middleware reported of the sender's output topic; empty in process (no DDS).
-  struct Dds {
-    long deadline_missed = 0;  ///< requested-deadline-missed events
-    long liveliness_lost = 0;  ///< alive -> not-alive transitions
-    /// Samples that arrived but were pushed out of the transport's arrival queue (64 per
-    /// sender) before the agent took them: nonzero only where its loop stalled, or it took no
-    /// outputs yet (joining a running group).
-    long arrivals_overflowed = 0;
-  };
-  std::optional<Dds> dds;
 };
 
 }  // namespace tasksync

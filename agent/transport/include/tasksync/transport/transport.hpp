@@ -23,14 +23,20 @@ enum class Channel {
 };
 inline constexpr int kChannelCount = 4;
 
-/// What the middleware says of one subscribed output sender (docs/reliability.md).
-struct SenderStatus {
-  bool alive = true;          ///< a matched writer of the sender asserts its liveliness
-  long deadline_missed = 0;   ///< requested-deadline-missed events so far
-  long liveliness_lost = 0;   ///< alive -> not-alive transitions so far
+/// What the middleware counted of one subscribed output sender so far; at the end of a run, the
+/// `dds_*` keys of its link in summary.json (docs/reliability.md).
+struct SenderCounters {
+  long deadline_missed = 0;   ///< requested-deadline-missed events
+  long liveliness_lost = 0;   ///< alive -> not-alive transitions
   /// Samples that arrived and were pushed out of the transport's arrival queue, oldest first,
   /// before a take() handed them over (real-time outputs over DDS: kRealtimeOutputDepth per sender).
   long arrivals_overflowed = 0;
+};
+
+/// What the middleware says of one subscribed output sender (docs/reliability.md).
+struct SenderStatus {
+  bool alive = true;  ///< a matched writer of the sender asserts its liveliness
+  SenderCounters counters;
 };
 
 /// Nanoseconds on CLOCK_REALTIME: the clock of arrival stamps, and of the senders' publish stamps
