@@ -6,8 +6,8 @@
 #include <span>
 
 #include "tasksync/netem/delay_statistics.hpp"
-#include "tasksync/runtime/agent_node.hpp"
 #include "tasksync/runtime/run_metrics.hpp"
+#include "tasksync/runtime/step_telemetry.hpp"
 #include "tasksync/runtime/timeseries_writer.hpp"
 
 namespace tasksync {
