@@ -1,4 +1,4 @@
-#include "tasksync/plant/arm_device.hpp"
+#include "tasksync/plant/simulated_arm.hpp"
 
 #include <cassert>
 #include <cmath>

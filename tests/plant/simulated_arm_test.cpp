@@ -1,7 +1,7 @@
 // SimulatedArm's hardware effects against closed-form motions of one link without gravity
 // (inertia about the joint J = m l^2 / 4 + I), and the Omni's mechanical stops.
 
-#include "tasksync/plant/arm_device.hpp"
+#include "tasksync/plant/simulated_arm.hpp"
 
 #include <gtest/gtest.h>
 

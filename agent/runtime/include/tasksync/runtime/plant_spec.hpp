@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "tasksync/control/regressor.hpp"
-#include "tasksync/plant/arm_device.hpp"
+#include "tasksync/plant/simulated_arm.hpp"
 #include "tasksync/plant/omni.hpp"
 #include "tasksync/plant/planar_arm.hpp"
 #include "tasksync/plant/urdf_arm.hpp"
