@@ -2,6 +2,7 @@
 # alone.
 add_library(tasksync_wire
   src/wire.cpp
+  src/control_reject.cpp
   src/input_validator.cpp)
 add_library(tasksync::wire ALIAS tasksync_wire)
 target_include_directories(tasksync_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -12,6 +12,7 @@
 #include <span>
 #include <string>
 
+#include "tasksync/distributed/control_reject.hpp"
 #include "tasksync/distributed/wire.hpp"
 #include "tasksync/runtime/reject_counts.hpp"
 

@@ -10,6 +10,7 @@
 
 #include "tasksync.pb.h"
 #include "tasksync/distributed/clock_sync.hpp"
+#include "tasksync/distributed/control_reject.hpp"
 #include "tasksync/distributed/live_graph.hpp"
 #include "tasksync/distributed/process_options.hpp"
 #include "tasksync/distributed/wire.hpp"

@@ -2,7 +2,8 @@
 // Why a received message was dropped before use, counted per reason, and the limit on how often
 // such drops are logged (docs/reliability.md, "Wire input validation"). The checks themselves
 // live in the wire layer (tasksync/distributed/input_validator.hpp); the counts travel in the
-// agents' reports into summary.json.
+// agents' reports into summary.json. The run protocol's reasons (ControlReject) are the wire
+// layer's; an output sample's are here, since a link's statistics (LinkResult) count them.
 
 #include <array>
 #include <cstddef>
@@ -29,25 +30,10 @@ enum class SampleReject {
   kCount
 };
 
-/// Why a run-control message (RunControlMsg) was dropped.
-enum class ControlReject {
-  kOversized,       ///< more bytes than the size cap: not parsed
-  kMalformed,       ///< does not parse as RunControlMsg
-  kUnknownKind,     ///< no kind of the run protocol
-  kWrongRun,        ///< another run id
-  kWrongSender,     ///< a coordinator's kind not keyed 0 (OPERATOR: its leader), or an agent's keyed 0
-  kUnknownSender,   ///< an agent's kind keyed by no agent of the scenario
-  kSenderMismatch,  ///< an agent's kind whose agent field differs from the envelope key
-  kBadField,        ///< a field out of range for the kind (e.g. a negative start time)
-  kCount
-};
-
 /// The reason's name in summary.json and in logs, e.g. "stale_step".
 const char* to_string(SampleReject reason);
-const char* to_string(ControlReject reason);
 /// What the reason means, in a few words, for logs.
 const char* describe(SampleReject reason);
-const char* describe(ControlReject reason);
 
 /// Drops per reason.
 template <typename Reason>
