@@ -13,24 +13,30 @@
 namespace tasksync::transport {
 
 enum class Channel {
-  kOutput = 0,     ///< AgentOutput, keyed by sender: r_i every step
-  kTelemetry = 1,  ///< Telemetry, keyed by agent: to the coordinator
-  kControl = 2,    ///< RunControl from the coordinator: START / STOP / CLOCK_PROBE / OPERATOR
-  /// RunControl from the agents: READY / RUNNING / CLOCK_REPLY, read by the coordinator only. Apart
-  /// from kControl so that no agent reads (nor is matched with) any other agent's: one shared
-  /// topic made N^2 reliable writer-reader pairs (docs/transport.md).
+  kOutput = 0,     ///< OutputBatchMsg, keyed by sender: r_i every step
+  kTelemetry = 1,  ///< TelemetryMsg, keyed by agent: to the coordinator
+  kControl = 2,    ///< RunControlMsg from the coordinator: START / STOP / CLOCK_PROBE / OPERATOR
+  /// RunControlMsg from the agents: READY / RUNNING / CLOCK_REPLY, read by the coordinator only.
+  /// Apart from kControl so that no agent reads (nor is matched with) any other agent's: one
+  /// shared topic made N^2 reliable writer-reader pairs (docs/transport.md).
   kStatus = 3,
 };
 inline constexpr int kChannelCount = 4;
 
-/// What the middleware says of one subscribed output sender (docs/reliability.md).
-struct SenderStatus {
-  bool alive = true;          ///< a matched writer of the sender asserts its liveliness
-  long deadline_missed = 0;   ///< requested-deadline-missed events so far
-  long liveliness_lost = 0;   ///< alive -> not-alive transitions so far
+/// What the middleware counted of one subscribed output sender so far; at the end of a run, the
+/// `dds_*` keys of its link in summary.json (docs/reliability.md).
+struct SenderCounters {
+  long deadline_missed = 0;   ///< requested-deadline-missed events
+  long liveliness_lost = 0;   ///< alive -> not-alive transitions
   /// Samples that arrived and were pushed out of the transport's arrival queue, oldest first,
   /// before a take() handed them over (real-time outputs over DDS: kRealtimeOutputDepth per sender).
   long arrivals_overflowed = 0;
+};
+
+/// What the middleware says of one subscribed output sender (docs/reliability.md).
+struct SenderStatus {
+  bool alive = true;  ///< a matched writer of the sender asserts its liveliness
+  SenderCounters counters;
 };
 
 /// Nanoseconds on CLOCK_REALTIME: the clock of arrival stamps, and of the senders' publish stamps
