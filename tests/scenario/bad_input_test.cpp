@@ -27,6 +27,8 @@ const BadInput kBadInputs[] = {
     // Top level and the scenario's own numbers.
     {"paper-sim-sync.yaml", {"colour=blue"}, "colour", "unknown key (expected one of: name, description"},
     {"paper-sim-sync.yaml", {"name=[a, b]"}, "name", "expected a text value"},
+    {"paper-sim-sync.yaml", {"name=caf\xe9"}, "name", "expected UTF-8 text"},
+    {"paper-sim-sync.yaml", {"description=\xff\xfe"}, "description", "expected UTF-8 text"},
     {"paper-sim-sync.yaml", {"duration=-1"}, "duration", "expected a positive number, got -1"},
     {"paper-sim-sync.yaml", {"duration=abc"}, "duration", "expected a finite number, got 'abc'"},
     {"paper-sim-sync.yaml", {"dt=0"}, "dt", "expected a positive number"},
@@ -137,6 +139,10 @@ const BadInput kBadInputs[] = {
     {"fleet-ring-16.yaml", {"topology.link_defaults.between=[1, 2]"}, "topology.link_defaults.between",
      "unknown key (expected one of: delay, jitter, loss, duplicate, reorder, faults, seed, buffer, d, spread)"},
     {"fleet-ring-16.yaml", {"fleet.count=0"}, "fleet.count", "expected 1 to 1024 agents, got 0"},
+    {"fleet-ring-16.yaml", {"topology={type: torus, rows: 16, cols: 268435457}"}, "topology.rows",
+     "expected rows * cols = the agent count 16, got 16 * 268435457 = 4294967312"},
+    {"fleet-ring-16.yaml", {"topology={type: torus, rows: 65536, cols: 65536}"}, "topology.rows",
+     "got 65536 * 65536 = 4294967296"},
     // The operator: OperatorSpec::check and the rules that span its fields.
     {"operator-target.yaml", {"operator.agent=99"}, "operator.agent", "no agent has id 99"},
     {"operator-target.yaml", {"operator.mode=drag"}, "operator.mode", "expected target or force, got 'drag'"},

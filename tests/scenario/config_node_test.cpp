@@ -150,6 +150,46 @@ TEST(ConfigNode, LoadFileNamesUnreadableAndMalformedFiles) {
   EXPECT_GE(std::stoi(location.substr(colon + 1)), 1) << message;
 }
 
+// Hostile files are refused before they cost time or memory: too large (before parsing), aliases
+// nested to expand without bound (the walk stops at the budget), several documents.
+TEST(ConfigNode, LoadFileRefusesWhatWouldExpandWithoutBound) {
+  const test::TempDir dir;
+  const std::string large = dir.write("large.yaml", "# " + std::string(kMaxConfigFileBytes, 'x') + "\nname: x\n");
+  EXPECT_NE(error_of([&] { ConfigNode::load_file(large); }).find("bytes, more than the 1048576"), std::string::npos);
+  // 2^40 nodes once expanded, in 40 lines.
+  std::string bomb = "a0: &a0 [x, x]\n";
+  for (int k = 1; k < 40; ++k) {
+    bomb += "a" + std::to_string(k) + ": &a" + std::to_string(k) + " [*a" + std::to_string(k - 1) + ", *a" +
+            std::to_string(k - 1) + "]\n";
+  }
+  const std::string aliases = dir.write("aliases.yaml", bomb);
+  EXPECT_NE(error_of([&] { ConfigNode::load_file(aliases); }).find("YAML nodes once its aliases are expanded"),
+            std::string::npos);
+  YAML::Node root = YAML::Load("name: x");
+  EXPECT_NE(error_of([&] { apply_override(root, "name=[&a [1, 1], &b [*a, *a], &c [*b, *b], &d [*c, *c], &e [*d, *d], "
+                                               "&f [*e, *e], &g [*f, *f], &h [*g, *g], &i [*h, *h], &j [*i, *i], "
+                                               "&k [*j, *j], &l [*k, *k], &m [*l, *l], &n [*m, *m], &o [*n, *n], "
+                                               "&p [*o, *o], &q [*p, *p], &r [*q, *q], [*r, *r]]"); })
+                .find("YAML nodes once its aliases are expanded"),
+            std::string::npos);
+  const std::string two = dir.write("two.yaml", "name: x\n---\nname: y\n");
+  EXPECT_EQ(error_of([&] { ConfigNode::load_file(two); }), two + ": expected one YAML document, got 2");
+  // A few aliases that stay small are fine.
+  const std::string small = dir.write("small.yaml", "a: &a [1, 2]\nb: *a\n");
+  EXPECT_EQ(ConfigNode::load_file(small)["b"].size(), 2u);
+}
+
+TEST(ConfigNode, TextIsValidUtf8) {
+  EXPECT_EQ(parse("name: \"caf\u00e9 \u2192 \U0001F916\"")["name"].text(), "caf\u00e9 \u2192 \U0001F916");
+  for (const std::string bad : {"\xff", "\xc3", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80"}) {
+    YAML::Node node;
+    node["name"] = "x" + bad;
+    EXPECT_EQ(error_of([&] { ConfigNode(node, kFile, "")["name"].text(); }),
+              std::string(kFile) + ": name: expected UTF-8 text")
+        << "bytes of " << bad.size();
+  }
+}
+
 // A file over a base in another folder over a base of its own: maps merge by key, lists of maps
 // with an id merge by id (new ids appended), any other value is replaced.
 TEST(ConfigNode, ExtendsMergesAChainOfFiles) {

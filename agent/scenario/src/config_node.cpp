@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace tasksync {
@@ -10,15 +11,81 @@ namespace tasksync {
 ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
+namespace {
+
+/// Counts the nodes of `node` with aliases expanded, giving up past `budget`: the walk costs at
+/// most the budget however the aliases nest.
+bool within_node_budget(const YAML::Node& node, long& budget) {
+  if (--budget < 0) return false;
+  if (node.IsSequence() || node.IsMap()) {
+    for (const auto& entry : node) {
+      if (node.IsMap() ? !within_node_budget(entry.first, budget) || !within_node_budget(entry.second, budget)
+                       : !within_node_budget(entry, budget)) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// Whether `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most
+/// U+10FFFF).
+bool valid_utf8(const std::string& text) {
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = s[i];
+    std::size_t length = 0;
+    std::uint32_t code = 0, least = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xe0) == 0xc0) {
+      length = 2, code = c & 0x1f, least = 0x80;
+    } else if ((c & 0xf0) == 0xe0) {
+      length = 3, code = c & 0x0f, least = 0x800;
+    } else if ((c & 0xf8) == 0xf0) {
+      length = 4, code = c & 0x07, least = 0x10000;
+    } else {
+      return false;
+    }
+    if (i + length > n) return false;
+    for (std::size_t k = 1; k < length; ++k) {
+      if ((s[i + k] & 0xc0) != 0x80) return false;
+      code = (code << 6) | (s[i + k] & 0x3f);
+    }
+    if (code < least || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff)) return false;
+    i += length;
+  }
+  return true;
+}
+
+}  // namespace
+
 YAML::Node ConfigNode::load_file(const std::string& file) {
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(file, error);
+  if (!error && bytes > kMaxConfigFileBytes) {
+    throw ConfigError(file + ": " + std::to_string(bytes) + " bytes, more than the " +
+                      std::to_string(kMaxConfigFileBytes) + " a configuration file may have");
+  }
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(file + ": cannot read the file");
+    std::ifstream in(file);
+    if (!in || std::filesystem::is_directory(file)) throw ConfigError(file + ": cannot read the file");
+    documents = YAML::LoadAll(in);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
   }
+  if (documents.size() > 1) throw ConfigError(file + ": expected one YAML document, got " + std::to_string(documents.size()));
+  YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  long budget = kMaxConfigNodes;
+  if (!within_node_budget(root, budget)) {
+    throw ConfigError(file + ": more than " + std::to_string(kMaxConfigNodes) +
+                      " YAML nodes once its aliases are expanded, the most a configuration file may have");
+  }
+  return root;
 }
 
 namespace {
@@ -138,6 +205,7 @@ bool ConfigNode::boolean() const {
 
 std::string ConfigNode::text() const {
   if (!node_.IsScalar()) fail("expected a text value");
+  if (!valid_utf8(node_.Scalar())) fail("expected UTF-8 text");
   return node_.Scalar();
 }
 
@@ -217,6 +285,11 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
     value = YAML::Load(assignment.substr(eq + 1));
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set " + key + ": the value is not valid YAML: " + e.msg);
+  }
+  long budget = kMaxConfigNodes;
+  if (!within_node_budget(value, budget)) {
+    throw ConfigError("--set " + key + ": more than " + std::to_string(kMaxConfigNodes) +
+                      " YAML nodes once its aliases are expanded");
   }
   std::vector<std::string> parts;
   std::stringstream stream(key);

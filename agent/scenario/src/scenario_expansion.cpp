@@ -227,9 +227,10 @@ std::vector<TopologyEdge> torus(const ConfigNode& topology, int n) {
   const int rows = topology["rows"].integer(), cols = topology["cols"].integer();
   if (rows < 1) topology["rows"].fail("expected an integer >= 1");
   if (cols < 1) topology["cols"].fail("expected an integer >= 1");
-  if (rows * cols != n) {
+  const long long cells = static_cast<long long>(rows) * cols;  // int * int may overflow
+  if (cells != n) {
     topology["rows"].fail("expected rows * cols = the agent count " + std::to_string(n) + ", got " +
-                          std::to_string(rows) + " * " + std::to_string(cols) + " = " + std::to_string(rows * cols));
+                          std::to_string(rows) + " * " + std::to_string(cols) + " = " + std::to_string(cells));
   }
   std::vector<TopologyEdge> edges;
   std::set<std::pair<int, int>> joined;

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <stdexcept>
@@ -18,12 +19,22 @@ class ConfigError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// The most bytes a configuration file may have: the largest shipped scenario has 5 kB, a
+/// generated fleet needs no more than its templates, and a file of junk is refused before it is
+/// parsed.
+inline constexpr std::uintmax_t kMaxConfigFileBytes = 1 << 20;
+/// The most YAML nodes a file may have, counted with every alias expanded as the loader reads
+/// them: a few hundred bytes of nested aliases would otherwise expand to gigabytes.
+inline constexpr long kMaxConfigNodes = 200000;
+
 /// A YAML node with its location, for messages "FILE: FIELD: expected ...".
 class ConfigNode {
  public:
   ConfigNode(YAML::Node node, std::string file, std::string path);
 
-  /// Parses a file. @throws ConfigError if unreadable or malformed (with line and column).
+  /// Parses a file. @throws ConfigError if unreadable, larger than kMaxConfigFileBytes, malformed
+  /// (with line and column), more than one YAML document, or more than kMaxConfigNodes nodes
+  /// once its aliases are expanded.
   static YAML::Node load_file(const std::string& file);
   /// Parses a file and resolves `extends: BASE` (a path relative to the file, chains allowed):
   /// the file's keys are merged over the base's. Maps merge key by key; lists of maps that all
@@ -46,7 +57,7 @@ class ConfigNode {
   double positive_number() const; ///< finite and > 0
   int integer() const;
   bool boolean() const;
-  std::string text() const;
+  std::string text() const;  ///< a scalar, valid UTF-8
   /// Sequence of finite numbers; @param expected size, or -1 for any non-empty size.
   std::vector<double> numbers(int expected = -1, const std::string& what = "") const;
 
