@@ -83,7 +83,8 @@ void add_run_command(CLI::App& app, Commands& commands) {
   const auto r = std::make_shared<RunOptions>();
   run->add_option("--out", o->out, "output directory (default runs/<scenario name>)");
   run->add_option("--status-port", o->process.status_port,
-                  "serve the coordinator's /status and /metrics on 127.0.0.1 at this port (0: any free port)");
+                  "serve the coordinator's /status and /metrics on 127.0.0.1 at this port (0: any free port)")
+      ->check(CLI::Range(0, 65535));
   run->add_option("--agent-wrapper", r->agent_wrapper, "command prefix for each agent process, e.g. 'taskset -c 1'");
   run->add_option("--agent-priority", r->agent_priority,
                   "idle (default): under the virtual clock the agents take only CPU time nothing else wants "
@@ -122,7 +123,8 @@ void add_coordinator_command(CLI::App& app, Commands& commands) {
   const auto o = add_distributed_options(coordinator);
   coordinator->add_option("--out", o->out, "output directory")->required();
   coordinator->add_option("--status-port", o->process.status_port,
-                          "serve /status and /metrics on 127.0.0.1 at this port (0: any free port)");
+                          "serve /status and /metrics on 127.0.0.1 at this port (0: any free port)")
+      ->check(CLI::Range(0, 65535));
   commands.push_back({coordinator,
                       [o] {
                         auto [process, scenario] = resolve(*o);

@@ -1,6 +1,10 @@
 // The tasksync binary as a user runs it: exit status 0 / 1 / 2 and messages naming the problem.
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -88,6 +92,34 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheField) {
   EXPECT_EQ(r.status, 2) << r.output;
   r = run_tasksync("sim");
   EXPECT_EQ(r.status, 2) << r.output;
+}
+
+// Ports are 0 (any free port) or 1-65535; a value beyond is refused, not wrapped (99999 used to
+// serve 34463), and a port that is taken is named.
+TEST(Cli, StatusPortOutOfRangeOrTakenIsNamed) {
+  const std::string scenario = scenario_path("paper-sim-delay25.yaml");
+  for (const char* port : {"99999", "-1", "65536"}) {
+    const auto r = run_tasksync(std::string("run ") + scenario + " --status-port " + port + " --set duration=0.1");
+    EXPECT_EQ(r.status, 2) << port << ": " << r.output;
+    EXPECT_NE(r.output.find("--status-port"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("not in range [0 - 65535]"), std::string::npos) << r.output;
+  }
+  const int listener = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(listener, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(listen(listener, 1), 0);
+  socklen_t length = sizeof address;
+  getsockname(listener, reinterpret_cast<sockaddr*>(&address), &length);
+  const std::string taken = std::to_string(ntohs(address.sin_port));
+  const test::TempDir dir;
+  const auto r = run_tasksync("coordinator " + scenario + " --out " + (dir.path() / "out").string() +
+                              " --run-id taken" + std::to_string(getpid()) + " --status-port " + taken);
+  close(listener);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("--status-port " + taken + ": cannot serve 127.0.0.1:" + taken), std::string::npos)
+      << r.output;
 }
 
 TEST(Cli, SimWritesOutputsAndPrintsSummary) {

@@ -4,6 +4,8 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace tasksync {
@@ -131,9 +133,22 @@ class Session : public std::enable_shared_from_this<Session> {
 
 }  // namespace
 
+namespace {
+
+/// The acceptor on 127.0.0.1:port; a port that cannot be had (taken, or privileged) is named.
+tcp::acceptor open_acceptor(boost::asio::io_context& io, unsigned short port) {
+  try {
+    return tcp::acceptor(io, tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port));
+  } catch (const boost::system::system_error& e) {
+    throw std::runtime_error("--status-port " + std::to_string(port) + ": cannot serve 127.0.0.1:" +
+                             std::to_string(port) + ": " + e.code().message());
+  }
+}
+
+}  // namespace
+
 StatusServer::StatusServer(boost::asio::io_context& io, unsigned short port, Handler handler)
-    : acceptor_(io, tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port)), handler_(std::move(handler)),
-      live_(std::make_shared<LiveClients>()) {
+    : acceptor_(open_acceptor(io, port)), handler_(std::move(handler)), live_(std::make_shared<LiveClients>()) {
   accept();
 }
 
