@@ -13,4 +13,5 @@ target_include_directories(tasksync_plant SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIR
 # urdfdom and kdl_parser stay behind src/urdf_chain.cpp (STYLE 5).
 target_include_directories(tasksync_plant SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${KDL_PARSER_INCLUDE_DIR})
 target_link_libraries(tasksync_plant PUBLIC Eigen3::Eigen Boost::headers ${orocos_kdl_LIBRARIES})
-target_link_libraries(tasksync_plant PRIVATE ${urdfdom_LIBRARIES} ${KDL_PARSER_LIBRARY})
+# tasksync::log: urdfdom's console_bridge messages pass into the one log format.
+target_link_libraries(tasksync_plant PRIVATE tasksync::log ${urdfdom_LIBRARIES} ${KDL_PARSER_LIBRARY})

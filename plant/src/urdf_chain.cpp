@@ -3,14 +3,19 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <console_bridge/console.h>
 #include <fstream>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 #include <limits>
+#include <map>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 #include <urdf_parser/urdf_parser.h>
 
+#include "tasksync/log/log.hpp"
 #include "tasksync/plant/spatial.hpp"
 
 namespace tasksync {
@@ -72,13 +77,138 @@ InertialParameters link_parameters(const urdf::Link& link) {
   throw std::invalid_argument(file + ": " + what);
 }
 
+std::string number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+void expect_finite(const std::string& file, const std::string& where, const std::string& name, double value) {
+  if (!std::isfinite(value)) fail(file, where + ": " + name + " = " + number(value) + ": expected a finite number");
+}
+
+void check_origin(const std::string& file, const std::string& where, const urdf::Pose& pose) {
+  const urdf::Vector3& p = pose.position;
+  for (const auto& [name, value] : {std::pair{"x", p.x}, {"y", p.y}, {"z", p.z}}) {
+    expect_finite(file, where, std::string("origin ") + name, value);
+  }
+  const urdf::Rotation& r = pose.rotation;  // rpy, as urdfdom keeps it
+  for (const double value : {r.x, r.y, r.z, r.w}) expect_finite(file, where, "origin rpy", value);
+}
+
+/// A link's <inertial> as a rigid body can have it: finite, mass >= 0, the inertia about the centre
+/// of mass positive semi-definite and, with mass, its principal moments each at most the sum of
+/// the other two. Exempt from the last: a massless link (PUMA 560's link 1) and an inertia about
+/// one axis only (Table I's planar links, only I_zz given), which stand for the one moment that acts.
+void check_inertial(const std::string& file, const urdf::Link& link) {
+  if (!link.inertial) return;
+  const urdf::Inertial& in = *link.inertial;
+  const std::string where = "link '" + link.name + "': inertial";
+  check_origin(file, where, in.origin);
+  for (const auto& [name, value] : {std::pair{"mass", in.mass}, {"ixx", in.ixx}, {"ixy", in.ixy}, {"ixz", in.ixz},
+                                    {"iyy", in.iyy}, {"iyz", in.iyz}, {"izz", in.izz}}) {
+    expect_finite(file, where, name, value);
+  }
+  if (in.mass < 0.0) fail(file, where + ": mass = " + number(in.mass) + ": expected >= 0");
+  Matrix3d inertia;
+  inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  const Vector3d moments =  // ascending
+      Eigen::SelfAdjointEigenSolver<Matrix3d>(inertia, Eigen::EigenvaluesOnly).eigenvalues();
+  const double tolerance = 1e-9 * moments.cwiseAbs().maxCoeff();
+  const std::string listed =
+      " (principal moments " + number(moments[0]) + ", " + number(moments[1]) + ", " + number(moments[2]) + ")";
+  if (moments[0] < -tolerance) fail(file, where + ": inertia is not positive semi-definite" + listed);
+  if (in.mass > 0.0 && moments[1] > tolerance && moments[0] + moments[1] < moments[2] - tolerance) {
+    fail(file, where + ": inertia breaks the triangle inequality" + listed + ": no rigid body has it");
+  }
+}
+
+/// urdfdom's console_bridge messages while it parses one file: warnings and below in tasksync's
+/// log format, errors kept for the refusal (urdfdom 3 logs a bad <inertial> and keeps the link
+/// with zeros in it, so its errors are the only sign).
+class UrdfdomLog final : public console_bridge::OutputHandler {
+ public:
+  UrdfdomLog() : previous_level_(console_bridge::getLogLevel()) {
+    static constexpr console_bridge::LogLevel kLevels[] = {
+        console_bridge::CONSOLE_BRIDGE_LOG_ERROR, console_bridge::CONSOLE_BRIDGE_LOG_WARN,
+        console_bridge::CONSOLE_BRIDGE_LOG_INFO, console_bridge::CONSOLE_BRIDGE_LOG_DEBUG};
+    console_bridge::setLogLevel(kLevels[static_cast<int>(log::level())]);
+    console_bridge::useOutputHandler(this);
+  }
+  ~UrdfdomLog() override {
+    console_bridge::restorePreviousOutputHandler();
+    console_bridge::setLogLevel(previous_level_);
+  }
+  UrdfdomLog(const UrdfdomLog&) = delete;
+  UrdfdomLog& operator=(const UrdfdomLog&) = delete;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    std::string line = text;  // one line each, as every tasksync log line
+    for (char& c : line) c = c == '\n' ? ' ' : c;
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    switch (level) {
+      case console_bridge::CONSOLE_BRIDGE_LOG_ERROR:
+        errors_ += (errors_.empty() ? "" : "; ") + line;
+        break;
+      case console_bridge::CONSOLE_BRIDGE_LOG_WARN:
+        log::warn("urdfdom: " + line);
+        break;
+      case console_bridge::CONSOLE_BRIDGE_LOG_INFO:
+        log::info("urdfdom: " + line);
+        break;
+      default:
+        log::debug("urdfdom: " + line);
+    }
+  }
+  /// The errors reported so far, "; " between them ("" if none).
+  const std::string& errors() const { return errors_; }
+
+ private:
+  console_bridge::LogLevel previous_level_;
+  std::string errors_;
+};
+
+/// urdfdom keeps the last of two joints naming the same child and looks for no loop, so either
+/// would send the walk to the root (and kdl_parser's recursion) round for ever: refuse them.
+void check_tree(const urdf::ModelInterface& model, const std::string& file) {
+  std::map<std::string, std::string> joint_to;  // link -> the joint it is the child of
+  std::multimap<std::string, std::string> children;
+  for (const auto& [name, joint] : model.joints_) {
+    const auto [first, fresh] = joint_to.emplace(joint->child_link_name, name);
+    if (!fresh) {
+      fail(file, "link '" + joint->child_link_name + "': child of two joints ('" + first->second + "' and '" + name +
+                     "'): a URDF is a tree");
+    }
+    children.emplace(joint->parent_link_name, joint->child_link_name);
+  }
+  // Every link but the root has one parent now: those the root does not reach are on a loop or
+  // below one.
+  std::set<std::string> reached{model.getRoot()->name};
+  for (std::vector<std::string> next{model.getRoot()->name}; !next.empty();) {
+    const std::string link = next.back();
+    next.pop_back();
+    for (auto [c, end] = children.equal_range(link); c != end; ++c) {
+      if (reached.insert(c->second).second) next.push_back(c->second);
+    }
+  }
+  const auto parent = [&](const std::string& link) { return model.getJoint(joint_to.at(link))->parent_link_name; };
+  for (const auto& [name, unused] : model.links_) {
+    if (reached.count(name)) continue;
+    std::string link = name;  // as many steps up as there are links end on the loop
+    for (std::size_t step = 0; step < model.links_.size(); ++step) link = parent(link);
+    std::string loop = "'" + link + "'";
+    for (std::string l = parent(link); l != link; l = parent(l)) loop += " -> '" + l + "'";
+    fail(file, "link '" + link + "': on a joint loop (" + loop + " -> '" + link + "'): a URDF is a tree");
+  }
+}
+
 /// The joints from `root` down to `tip`, in that order.
 std::vector<urdf::JointConstSharedPtr> path_to(const urdf::ModelInterface& model, const std::string& file,
                                                const std::string& root, const std::string& tip) {
   for (const std::string& name : {root, tip}) {
     if (!model.getLink(name)) fail(file, "link '" + name + "': no such <link>");
   }
-  std::vector<urdf::JointConstSharedPtr> joints;
+  std::vector<urdf::JointConstSharedPtr> joints;  // ends: check_tree has ruled out loops
   for (urdf::LinkConstSharedPtr link = model.getLink(tip); link->name != root; link = link->getParent()) {
     if (!link->parent_joint) fail(file, "link '" + tip + "' is not below link '" + root + "'");
     joints.insert(joints.begin(), link->parent_joint);
@@ -88,15 +218,10 @@ std::vector<urdf::JointConstSharedPtr> path_to(const urdf::ModelInterface& model
 
 void check_body(const std::string& file, const ChainBody& body) {
   const std::string where = "link '" + body.link_name + "' (moved by joint '" + body.joint_name + "')";
-  const double m = body.inertia[0];
-  if (!(m >= 0.0) || !body.inertia.allFinite()) fail(file, where + ": <inertial><mass> must be >= 0 and finite");
-  if (m == 0.0 && rotational(body.inertia).isZero(0.0)) {
+  // Each link's <inertial> is checked as read; finite numbers can still overflow when merged.
+  if (!body.inertia.allFinite()) fail(file, where + ": inertial parameters not finite after merging fixed links");
+  if (body.inertia[0] == 0.0 && rotational(body.inertia).isZero(0.0)) {
     fail(file, where + ": no <inertial> (mass and inertia 0, with fixed links merged): a moving body needs one");
-  }
-  const Matrix3d inertia_c = centroidal_inertia(body.inertia);
-  const double smallest = Eigen::SelfAdjointEigenSolver<Matrix3d>(inertia_c).eigenvalues().minCoeff();
-  if (smallest < -1e-12 * std::max(1.0, inertia_c.norm())) {
-    fail(file, where + ": <inertial><inertia> is not positive semi-definite");
   }
 }
 
@@ -131,8 +256,17 @@ void check_mass_matrix(const std::string& file, const SerialChain& chain, const 
 UrdfChain load_urdf_chain(const std::string& file, const std::string& root, const std::string& tip,
                           const Eigen::Vector3d& gravity) {
   if (!std::ifstream(file)) fail(file, "cannot read the file");
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(file);
-  if (!model) fail(file, "does not parse as URDF (urdfdom's message above)");
+  urdf::ModelInterfaceSharedPtr model;
+  std::string errors;
+  {
+    UrdfdomLog urdfdom;  // until the parse returns
+    model = urdf::parseURDFFile(file);
+    errors = urdfdom.errors();
+  }
+  if (!model || !errors.empty()) {
+    fail(file, "does not parse as URDF (urdfdom: " + (errors.empty() ? "no reason given" : errors) + ")");
+  }
+  check_tree(*model, file);
   UrdfChain out;
   out.chain.gravity = gravity;
   // Fixed joints are merged: `pending` is the current link's frame in the current body's frame
@@ -140,8 +274,10 @@ UrdfChain load_urdf_chain(const std::string& file, const std::string& root, cons
   Pose pending;
   for (const urdf::JointConstSharedPtr& joint : path_to(*model, file, root, tip)) {
     const std::string where = "joint '" + joint->name + "'";
+    check_origin(file, where, joint->parent_to_joint_origin_transform);
     const Pose joint_pose = pending.then(to_pose(joint->parent_to_joint_origin_transform));
     const urdf::Link& child = *model->getLink(joint->child_link_name);
+    check_inertial(file, child);
     switch (joint->type) {
       case urdf::Joint::FIXED:
         pending = joint_pose;
@@ -163,15 +299,17 @@ UrdfChain load_urdf_chain(const std::string& file, const std::string& root, cons
     body.rotation = joint_pose.rotation;
     body.origin = joint_pose.origin;
     const Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
+    for (int k = 0; k < 3; ++k) expect_finite(file, where, std::string("axis ") + "xyz"[k], axis[k]);
     if (!(axis.norm() > 0.0)) fail(file, where + ": <axis> must not be zero");
     body.axis = axis.normalized();
     if (joint->type == urdf::Joint::CONTINUOUS) {
       body.lower = -std::numeric_limits<double>::infinity();
       body.upper = std::numeric_limits<double>::infinity();
     } else {
-      if (!joint->limits || !(joint->limits->lower < joint->limits->upper)) {
-        fail(file, where + ": <limit> needs lower < upper");
-      }
+      if (!joint->limits) fail(file, where + ": <limit> needs lower < upper");
+      expect_finite(file, where, "limit lower", joint->limits->lower);
+      expect_finite(file, where, "limit upper", joint->limits->upper);
+      if (!(joint->limits->lower < joint->limits->upper)) fail(file, where + ": <limit> needs lower < upper");
       body.lower = joint->limits->lower;
       body.upper = joint->limits->upper;
     }

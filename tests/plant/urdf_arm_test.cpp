@@ -1,5 +1,6 @@
 // URDF arms: the loader's own chain against kdl_parser's, kinematics against KDL and finite
-// differences, the Omni and Table I URDFs against the hand-derived models, and bad input.
+// differences, the Omni and Table I URDFs against the hand-derived models, and bad input (issue 27:
+// loops, impossible inertials, urdfdom's own errors).
 
 #include "tasksync/plant/urdf_arm.hpp"
 
@@ -192,6 +193,108 @@ TEST(UrdfChainErrors, NameTheFileAndTheElement) {
   const std::string not_physical =
       "<inertial><mass value='1'/><inertia ixx='-0.1' ixy='0' ixz='0' iyy='0.01' iyz='0' izz='0.01'/></inertial>";
   EXPECT_NE(load_error(one_joint("revolute", not_physical)).find("not positive semi-definite"), std::string::npos);
+}
+
+/// The message load_urdf_chain throws for tests/plant/urdf/`name`, or "" if it loads.
+std::string test_file_error(const std::string& name, const std::string& tip) {
+  try {
+    load_urdf_chain(std::string(TASKSYNC_TEST_URDF_DIR) + "/" + name, "base", tip, {0, 0, -9.81});
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Issue 27: these spun at 100 % CPU for ever (a hang times the test out).
+TEST(UrdfHostile, JointLoopsAreRefusedNamingTheLink) {
+  EXPECT_NE(test_file_error("joint-loop.urdf", "tool")
+                .find("joint-loop.urdf: link 'link1': child of two joints ('joint1' and 'joint3'): a URDF is a tree"),
+            std::string::npos);
+  EXPECT_NE(test_file_error("detached-loop.urdf", "b")
+                .find("detached-loop.urdf: link 'a': on a joint loop ('a' -> 'b' -> 'a')"),
+            std::string::npos);
+  const std::string self_loop =
+      "<robot name='r'><link name='base'/><link name='tool'/><joint name='j' type='fixed'><parent link='tool'/>"
+      "<child link='tool'/></joint></robot>";
+  EXPECT_NE(load_error(self_loop).find("link 'tool': on a joint loop ('tool' -> 'tool')"), std::string::npos);
+}
+
+std::string inertial(const std::string& mass, const std::string& ixx, const std::string& iyy, const std::string& izz,
+                     const std::string& ixy = "0") {
+  return "<inertial><mass value='" + mass + "'/><inertia ixx='" + ixx + "' ixy='" + ixy + "' ixz='0' iyy='" + iyy +
+         "' iyz='0' izz='" + izz + "'/></inertial>";
+}
+
+TEST(UrdfHostile, ImpossibleInertialsAreRefusedNamingTheLink) {
+  // Issue 27: urdfdom logged an error for izz="nan" and kept the link with zeros.
+  const std::string nan = test_file_error("nan-inertia.urdf", "tool");
+  EXPECT_NE(nan.find("does not parse as URDF (urdfdom: Inertial: inertia element izz is not a valid double; "
+                     "Could not parse inertial element for Link [link3])"),
+            std::string::npos)
+      << nan;
+  for (const std::string bad : {"nan", "inf", "-inf", "1e999"}) {
+    EXPECT_NE(load_error(one_joint("revolute", inertial("1", "0.01", "0.01", bad))).find("izz"), std::string::npos)
+        << bad;
+    EXPECT_NE(load_error(one_joint("revolute", inertial(bad, "0.01", "0.01", "0.01"))).find("mass"), std::string::npos)
+        << bad;
+  }
+  EXPECT_NE(load_error(one_joint("revolute", inertial("-1", "0.01", "0.01", "0.01")))
+                .find("link 'arm': inertial: mass = -1: expected >= 0"),
+            std::string::npos);
+  // Diagonal entries all >= 0, but a product of inertia makes a moment negative.
+  EXPECT_NE(load_error(one_joint("revolute", inertial("1", "0.01", "0.01", "0.01", "0.02")))
+                .find("link 'arm': inertial: inertia is not positive semi-definite (principal moments -0.01, 0.01, 0.03)"),
+            std::string::npos);
+  EXPECT_NE(load_error(one_joint("revolute", inertial("1", "0.01", "0.01", "0.05")))
+                .find("link 'arm': inertial: inertia breaks the triangle inequality (principal moments 0.01, 0.01, "
+                      "0.05): no rigid body has it"),
+            std::string::npos);
+  // A thin rod (0, I, I) is the triangle inequality's edge; a massless link and a moment about one
+  // axis only (Table I's planar links) are accepted as docs/robots.md says.
+  for (const std::string& good : {inertial("1", "0", "0.01", "0.01"), inertial("0", "0", "0", "0.01"),
+                                  inertial("1", "0", "0", "0.01"), inertial("1", "0.01", "0.01", "0.02")}) {
+    EXPECT_EQ(load_error(one_joint("revolute", good)), "") << good;
+  }
+}
+
+TEST(UrdfHostile, NonFiniteNumbersAreRefused) {
+  const std::string good = one_joint("revolute", kGoodInertial);
+  for (const auto& [from, to] : {std::pair{"<axis xyz='0 0 1'/>", "<axis xyz='0 nan 1'/>"},
+                                 {"lower='-1'", "lower='-inf'"},
+                                 {"upper='1'", "upper='nan'"},
+                                 {"<origin xyz='0.5 0 0'/>", "<origin xyz='0.5 inf 0'/>"},
+                                 {"<origin xyz='0.25 0 0'/>", "<origin xyz='0.25 0 0' rpy='0 nan 0'/>"}}) {
+    std::string urdf = good;
+    urdf.replace(urdf.find(from), std::string(from).size(), to);
+    EXPECT_NE(load_error(urdf).find("does not parse as URDF (urdfdom: "), std::string::npos) << to;
+  }
+}
+
+TEST(UrdfHostile, UrdfdomSpeaksInTheLogFormat) {
+  // <parent> without its link: urdfdom informs, then fails to build the tree.
+  testing::internal::CaptureStderr();
+  const std::string message = load_error(
+      "<robot name='r'><link name='base'/><link name='tool'/><joint name='j1' type='fixed'><parent/>"
+      "<child link='tool'/></joint></robot>");
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(message.find("does not parse as URDF (urdfdom: Failed to build tree: Joint [j1] is missing a parent"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(err.find(" info: urdfdom: no parent link name specified for Joint link [j1]. this might be the root?\n"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("Error"), std::string::npos) << err;  // none in console_bridge's own format
+}
+
+TEST(UrdfHostile, ShippedRobotsLoad) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(TASKSYNC_ROBOT_DIR)) {
+    if (entry.path().extension() != ".urdf") continue;
+    const std::string tip = entry.path().stem() == "phantom-omni" ? "gimbal" : "tool";
+    EXPECT_NO_THROW(load_urdf_chain(entry.path().string(), "base", tip, {0, 0, -9.81})) << entry.path();
+    ++count;
+  }
+  EXPECT_EQ(count, 7);
 }
 
 }  // namespace

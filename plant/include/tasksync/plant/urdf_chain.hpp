@@ -17,10 +17,12 @@ struct UrdfChain {
 
 /// Loads the chain from link `root` to link `tip` of the URDF file `file`.
 /// @param gravity [m/s^2] in the root frame.
-/// @throws std::invalid_argument naming the file and the element when the file does not parse,
-///         a link is missing or is not below `root`, a joint on the chain is neither revolute,
-///         continuous, prismatic nor fixed, the chain has no moving joint or more than kMaxDof,
-///         a moving body has no <inertial> or a non-physical one, or a joint moves no mass or
+/// @throws std::invalid_argument naming the file and the element when the file does not parse
+///         or urdfdom reports an error while parsing it, a link has two parents or is on a joint
+///         loop, a number on the chain is not finite, a link's <inertial> is no rigid body's
+///         (docs/robots.md), a link is missing or is not below `root`, a joint on the chain is
+///         neither revolute, continuous, prismatic nor fixed, the chain has no moving joint or
+///         more than kMaxDof, a moving body has no <inertial>, or a joint moves no mass or
 ///         inertia of its own (M(q) singular: nothing for the regressor to identify there).
 UrdfChain load_urdf_chain(const std::string& file, const std::string& root, const std::string& tip,
                           const Eigen::Vector3d& gravity);
