@@ -179,14 +179,17 @@ void AgentProcess::take_control() {
 }
 
 bool AgentProcess::await_start() {
-  // READY once every agent's output writer and reader and the coordinator's telemetry reader are
-  // matched; meanwhile clock probes are answered.
+  // READY once every agent's output writer and reader, the coordinator's telemetry reader and its
+  // control writer are matched (the coordinator probes the clocks once all are READY: a probe
+  // sent before its writer matched waited for discovery past the probe's timeout); meanwhile
+  // clock probes are answered.
   const auto give_up_at = deadline();
   const int in_degree = static_cast<int>(node_->links().size());
   while (!control_->started && !should_stop()) {
     take_control();
     if (!ready_sent_ && !control_->started && net_.matched_writers(Channel::kOutput) >= in_degree &&
-        net_.matched_readers(Channel::kOutput) >= out_degree_ && net_.matched_readers(Channel::kTelemetry) >= 1) {
+        net_.matched_readers(Channel::kOutput) >= out_degree_ && net_.matched_readers(Channel::kTelemetry) >= 1 &&
+        net_.matched_writers(Channel::kControl) >= 1) {
       net_.publish(Channel::kStatus, id_,
                    wire::encode_control(control_message(wire::RunControlMsg::READY, id_, options_.run_id)));
       net_.flush();
