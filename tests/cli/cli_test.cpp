@@ -102,7 +102,7 @@ TEST(Cli, StatusPortOutOfRangeOrTakenIsNamed) {
     const auto r = run_tasksync(std::string("run ") + scenario + " --status-port " + port + " --set duration=0.1");
     EXPECT_EQ(r.status, 2) << port << ": " << r.output;
     EXPECT_NE(r.output.find("--status-port"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("not in range [0 - 65535]"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("not in range 0 to 65535"), std::string::npos) << r.output;
   }
   const int listener = socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in address{};
