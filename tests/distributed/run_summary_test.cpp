@@ -24,7 +24,7 @@ class RunSummaryTest : public ::testing::Test {
     end_.clocks.resize(s_.agents.size());
     end_.gaps.resize(s_.agents.size());
   }
-  wire::AgentReport& report(int index) {
+  wire::AgentReportMsg& report(int index) {
     reports_[index].emplace();
     reports_[index]->set_agent(static_cast<std::uint32_t>(s_.agents[index].id));
     reports_[index]->set_ok(true);
@@ -36,8 +36,8 @@ class RunSummaryTest : public ::testing::Test {
 };
 
 TEST_F(RunSummaryTest, LinksCarryTheReceiversAccountAndTheSendersCount) {
-  wire::AgentReport& two = report(1);  // agent 2 receives 1->2
-  wire::LinkStats* stats = two.add_links();
+  wire::AgentReportMsg& two = report(1);  // agent 2 receives 1->2
+  wire::LinkStatsMsg* stats = two.add_links();
   stats->set_from(1);
   stats->set_to(2);
   stats->set_received(990);
@@ -49,10 +49,23 @@ TEST_F(RunSummaryTest, LinksCarryTheReceiversAccountAndTheSendersCount) {
     ++reported;
     EXPECT_EQ(s_.agents[s_.links[l].from].id, 1);
     EXPECT_EQ(s_.agents[s_.links[l].to].id, 2);
-    EXPECT_EQ(links[l]->received, 990);
-    EXPECT_EQ(links[l]->sent, 1000);
+    EXPECT_EQ(links[l]->result.received, 990);
+    EXPECT_EQ(links[l]->result.sent, 1000);
   }
   EXPECT_EQ(reported, 1);
+}
+
+// DDS's counts of a sender are the transport's: the process layer adds them to each link whose
+// receiver reported, and to no other.
+TEST_F(RunSummaryTest, ReportedLinksCarryWhatDdsCountedOfTheirSender) {
+  end_.senders.resize(s_.links.size());
+  end_.senders[1] = transport::SenderCounters{1, 2, 3};
+  const RunSummary summary = summarize();
+  ASSERT_EQ(summary.additions.links.size(), s_.links.size());
+  EXPECT_EQ(summary.additions.links[1]["dds_deadline_missed"], 1);
+  EXPECT_EQ(summary.additions.links[1]["dds_liveliness_lost"], 2);
+  EXPECT_EQ(summary.additions.links[1]["dds_arrivals_overflowed"], 3);
+  EXPECT_FALSE(summary.additions.links[0].contains("dds_deadline_missed"));
 }
 
 TEST_F(RunSummaryTest, ARestartedCoordinatorMarksWhatItNeverSawAndWarns) {
@@ -88,7 +101,7 @@ TEST_F(RunSummaryTest, GapsUnsentTelemetryAndTheLoopAreReported) {
   end_.status = "failed";
   end_.error = "agent 3 sent no final report";
   end_.gaps[2] = {{8.0, 9.5}, {12.0, 12.0}};
-  wire::AgentReport& one = report(0);
+  wire::AgentReportMsg& one = report(0);
   one.set_telemetry_unsent(7);
   one.mutable_loop()->set_steps(20001);
   one.mutable_loop()->set_deadline_misses(3);

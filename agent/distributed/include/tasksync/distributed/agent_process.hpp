@@ -7,7 +7,7 @@
 //   enter        start with the group or (re)join it; RUNNING; real-time set-up
 //   run_steps    the control steps (virtual clock: each waits for the samples it needs)
 //   drain        the neighbours' last samples, so the link counts are complete
-//   send_report  the final AgentReport to the coordinator
+//   send_report  the final AgentReportMsg to the coordinator
 //   linger       until STOP, so reliable data is delivered before the process leaves
 
 #include <functional>
@@ -20,6 +20,7 @@
 #include "tasksync/distributed/process_options.hpp"
 #include "tasksync/netem/delay_statistics.hpp"
 #include "tasksync/runtime/agent_node.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/transport/transport.hpp"
 
 namespace tasksync {
@@ -69,7 +70,7 @@ class AgentProcess {
   void linger();
 
   const AgentNode& node() const { return *node_; }
-  const wire::AgentReport& report() const { return report_; }
+  const wire::AgentReportMsg& report() const { return report_; }
   bool ok() const { return report_.ok(); }
   long first_step() const { return first_step_; }
   /// The next step run_steps() would run (first_step() before it ran).
@@ -117,7 +118,7 @@ class AgentProcess {
   /// Outputs per message: 1 in real time, output_batch_steps under the virtual clock.
   int batch_steps_;
   wire::Codec codec_;
-  wire::AgentReport report_;
+  wire::AgentReportMsg report_;
   bool ready_sent_ = false;
   long first_step_ = 0, next_step_ = 0;
   long sent_ = 0, telemetry_unsent_ = 0;
@@ -133,9 +134,10 @@ class AgentProcess {
   StepTelemetry telemetry_;
 };
 
-/// Runs agent `id` over Cyclone DDS to the end of the scenario or until STOP / SIGINT / SIGTERM.
+/// Runs agent `id` of `scenario` (options' file with its overrides, loaded) over Cyclone DDS to
+/// the end of the scenario or until STOP / SIGINT / SIGTERM.
 /// @return exit status: 0 done, 1 failed (diverged, timed out, transport error).
 /// @throws ConfigError on bad input (exit status 2).
-int run_agent(const ProcessOptions& options, int id);
+int run_agent(const Scenario& scenario, const ProcessOptions& options, int id);
 
 }  // namespace tasksync

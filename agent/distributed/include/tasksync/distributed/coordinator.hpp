@@ -16,6 +16,7 @@
 #include "tasksync/distributed/process_options.hpp"
 #include "tasksync/distributed/telemetry_intake.hpp"
 #include "tasksync/runtime/run_recorder.hpp"
+#include "tasksync/scenario/scenario.hpp"
 #include "tasksync/transport/transport.hpp"
 
 namespace tasksync {
@@ -84,7 +85,7 @@ class Coordinator {
   std::string describe_lost(const std::vector<int>& lost) const;
   void stop();
   int summarize(SteadyClock::time_point wall_start);
-  void publish_control(wire::RunControl::Kind kind, std::int64_t start_wall_ns, const std::string& reason);
+  void publish_control(wire::RunControlMsg::Kind kind, std::int64_t start_wall_ns, const std::string& reason);
   void poll(std::chrono::milliseconds within = std::chrono::milliseconds(0)) {
     interrupted_ = poll_(within) || interrupted_;
   }
@@ -116,8 +117,9 @@ class Coordinator {
   SteadyClock::time_point wall_start_;  ///< when this process started
 };
 
+/// Runs the coordinator of `scenario` (options' file with its overrides, loaded).
 /// @return exit status: 0 done; 1 the run failed or was interrupted (summary.json still written,
 ///         "status" "failed" or "incomplete"). @throws ConfigError on bad input.
-int run_coordinator(const ProcessOptions& options, const std::filesystem::path& out_dir);
+int run_coordinator(const Scenario& scenario, const ProcessOptions& options, const std::filesystem::path& out_dir);
 
 }  // namespace tasksync

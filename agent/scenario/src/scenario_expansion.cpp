@@ -1,4 +1,4 @@
-#include "tasksync/runtime/scenario_expansion.hpp"
+#include "tasksync/scenario/scenario_expansion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,6 +6,9 @@
 #include <numeric>
 #include <random>
 #include <set>
+
+#include "tasksync/scenario/block_reader.hpp"
+#include "tasksync/scenario/scenario.hpp"
 
 namespace tasksync {
 namespace {
@@ -224,9 +227,10 @@ std::vector<TopologyEdge> torus(const ConfigNode& topology, int n) {
   const int rows = topology["rows"].integer(), cols = topology["cols"].integer();
   if (rows < 1) topology["rows"].fail("expected an integer >= 1");
   if (cols < 1) topology["cols"].fail("expected an integer >= 1");
-  if (rows * cols != n) {
+  const long long cells = static_cast<long long>(rows) * cols;  // int * int may overflow
+  if (cells != n) {
     topology["rows"].fail("expected rows * cols = the agent count " + std::to_string(n) + ", got " +
-                          std::to_string(rows) + " * " + std::to_string(cols) + " = " + std::to_string(rows * cols));
+                          std::to_string(rows) + " * " + std::to_string(cols) + " = " + std::to_string(cells));
   }
   std::vector<TopologyEdge> edges;
   std::set<std::pair<int, int>> joined;
@@ -326,7 +330,10 @@ std::vector<ConfigNode> expand_topology(const ConfigNode& topology, const std::v
   const std::vector<TopologyEdge> edges = topology_edges(topology, agent_ids, scenario_seed);
   const std::optional<ConfigNode> defaults = topology.find("link_defaults");
   if (defaults) {
-    defaults->expect_keys({"delay", "jitter", "loss", "duplicate", "reorder", "faults", "seed", "buffer", "d", "spread"});
+    LinkSpec settings;
+    std::vector<const char*> keys = keys_of([&](auto& k) { describe_link_settings(k, settings); });
+    keys.push_back("spread");
+    defaults->expect_keys(keys);
   }
   const std::optional<ConfigNode> spread = defaults ? defaults->find("spread") : std::nullopt;
   std::optional<std::mt19937_64> spread_rng;
