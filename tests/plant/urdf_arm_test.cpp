@@ -5,6 +5,7 @@
 #include "tasksync/plant/urdf_arm.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <Eigen/Cholesky>
@@ -145,14 +146,21 @@ TEST(UrdfArm, TableOneUrdfsMatchThePlanarArms) {
 
 /// The message load_urdf_chain throws for `urdf` (written to a file), or "" if it loads.
 std::string load_error(const std::string& urdf, const std::string& root = "base", const std::string& tip = "tool") {
-  const std::string file = (std::filesystem::temp_directory_path() / "tasksync-bad.urdf").string();
+  // A folder of this process's own: ctest runs the tests of this file in parallel processes, and
+  // one shared file was overwritten between another's write and its read.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("tasksync-urdf-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "tasksync-bad.urdf").string();
   std::ofstream(file) << urdf;
+  std::string error;
   try {
     load_urdf_chain(file, root, tip, {0, 0, -9.81});
   } catch (const std::invalid_argument& e) {
-    return e.what();
+    error = e.what();
   }
-  return "";
+  std::filesystem::remove_all(dir);
+  return error;
 }
 
 /// A one-joint robot: base -> (joint of `type`) -> arm -> fixed -> tool, `arm` with `inertial`.
