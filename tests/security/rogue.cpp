@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   app.add_option("--impersonate", impersonate, "agent id to publish outputs as");
   app.add_option("--security", security_dir, "DDS Security material (none: plain DDS)");
   app.add_option("--identity", identity, "identity in the material, e.g. agent-1");
-  app.add_option("--ready", ready_file, "file written once the participant publishes");
+  app.add_option("--ready", ready_file, "file written once it publishes (with --wait-control: once it listens)");
   std::vector<std::string> reads{"output", "telemetry", "control"};
   app.add_option("--read", reads, "channels to subscribe to (default all)")
       ->delimiter(',')
@@ -97,6 +97,8 @@ int main(int argc, char** argv) {
   app.add_option("--rounds", rounds, "stop after this many rounds of attacks (default: no limit)");
   int wait_readers = 0;
   app.add_option("--wait-readers", wait_readers, "attack once this many readers of the output topic are matched");
+  bool wait_control = false;
+  app.add_flag("--wait-control", wait_control, "attack once a run-control sample of the group's has been taken");
   CLI11_PARSE(app, argc, argv);
   const auto attacking = [&](const char* what) { return std::count(attacks.begin(), attacks.end(), what) > 0; };
 
@@ -165,13 +167,20 @@ int main(int argc, char** argv) {
     ++published;
     sent[what] += count;
   };
-  // Attacks begin once the receivers are matched and, to replay, once there is something to
-  // replay: the run may START well after discovery.
+  // Attacks begin once the receivers are matched, once the group's run control is heard (a STOP
+  // sent earlier may end the run before anything of the coordinator's went out) and, to replay,
+  // once there is something to replay: the run may START well after discovery.
+  constexpr int kControl = static_cast<int>(Channel::kControl);
+  const auto announce_ready = [&] {
+    if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
+  };
+  if (wait_control) announce_ready();  // the run it waits to hear starts after this
   while (!g_stop && std::chrono::steady_clock::now() < until &&
          (net->matched_readers(Channel::kOutput) - own_matches[kOutput] < wait_readers ||
-          (attacking("replay") && captured.size() <= kReplayAge))) {
+          (wait_control && taken[kControl].count == 0) || (attacking("replay") && captured.size() <= kReplayAge))) {
     net->wait(std::chrono::milliseconds(10));
-    if (attacking("replay")) net->take(Channel::kOutput, taken[0]);
+    if (attacking("replay")) net->take(Channel::kOutput, taken[kOutput]);
+    if (wait_control) net->take(Channel::kControl, taken[kControl]);
   }
   for (long k = 0; !g_stop && std::chrono::steady_clock::now() < until && k != rounds; ++k) {
     if (attacking("forge")) {
@@ -194,7 +203,7 @@ int main(int argc, char** argv) {
       batch.ParseFromArray(old.data(), static_cast<int>(old.size()));
       publish(Channel::kOutput, impersonate, old, "replay", batch.samples_size());
     }
-    if (k == 0 && !ready_file.empty()) std::ofstream(ready_file) << "publishing\n";
+    if (k == 0 && !wait_control) announce_ready();
     for (int c = 0; c < tasksync::transport::kChannelCount; ++c) {
       net->take(static_cast<Channel>(c), taken[c]);
       matched_readers = std::max(matched_readers, net->matched_readers(static_cast<Channel>(c)) - own_matches[c]);

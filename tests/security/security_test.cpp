@@ -80,7 +80,8 @@ class Rogue {
   Rogue(const Rogue&) = delete;
   Rogue& operator=(const Rogue&) = delete;
 
-  /// Waits until it publishes (the group's handshakes take longer than its start); false if it
+  /// Waits until it publishes, or with --wait-control listens (the group's handshakes take longer
+  /// than its start); false if it
   /// exited first or never got there.
   bool ready() {
     for (int i = 0; i < 300 && pid_ > 0; ++i) {
@@ -228,10 +229,13 @@ TEST(Security, OutsidersNeitherReadNorInject) {
 // The control for the test above: the same rogue, on a plain run, matches the group's endpoints,
 // reads its run control, and its fake STOP (which a plain agent cannot tell from the
 // coordinator's) ends the run. So the outsiders above were shut out by security, not by missing.
+// It attacks once it has heard the coordinator: a STOP at once could end the agents before the
+// coordinator published anything (seen in CI: nothing taken, the run failed all the same).
 TEST(Security, PlainRunIsOpenToTheSameRogue) {
   const test::TempDir dir;
   const std::string id = run_id("open");
-  Rogue rogue(dir, "rogue", {"--domain", kDomain, "--run-id", id, "--agents", kAgents, "--impersonate", "1"});
+  Rogue rogue(dir, "rogue",
+              {"--domain", kDomain, "--run-id", id, "--agents", kAgents, "--impersonate", "1", "--wait-control"});
   ASSERT_TRUE(rogue.ready());
   const auto run = run_tasksync("run " + kScenario + " --timeout 5 --run-id " + id + " --out " +
                                 (dir.path() / "run").string());
