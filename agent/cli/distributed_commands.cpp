@@ -62,7 +62,8 @@ std::string fresh_run_id() {
 
 int launch(const Scenario& s, LaunchOptions options) {
   if (options.out_dir.empty()) options.out_dir = "runs/" + s.name;
-  if (options.process.run_id.empty()) options.process.run_id = fresh_run_id();
+  options.fresh_run_id = options.process.run_id.empty();
+  if (options.fresh_run_id) options.process.run_id = fresh_run_id();
   const int status = run_launcher(s, options);
   const auto summary_file = options.out_dir / "summary.json";
   if (std::filesystem::exists(summary_file)) {
@@ -125,6 +126,8 @@ void add_coordinator_command(CLI::App& app, Commands& commands) {
   coordinator->add_option("--status-port", o->process.status_port,
                           "serve /status and /metrics on 127.0.0.1 at this port (0: any free port)")
       ->check(CLI::Range(0, 65535));
+  // The launcher's own: it has made sure that no live run has the run id (docs/reliability.md).
+  coordinator->add_flag("--run-id-checked", o->process.run_id_checked)->group("");
   commands.push_back({coordinator,
                       [o] {
                         auto [process, scenario] = resolve(*o);

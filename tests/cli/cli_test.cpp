@@ -113,13 +113,18 @@ TEST(Cli, StatusPortOutOfRangeOrTakenIsNamed) {
   socklen_t length = sizeof address;
   getsockname(listener, reinterpret_cast<sockaddr*>(&address), &length);
   const std::string taken = std::to_string(ntohs(address.sin_port));
+  // Refused as bad input before anything is written, by the coordinator and by the launcher.
   const test::TempDir dir;
-  const auto r = run_tasksync("coordinator " + scenario + " --out " + (dir.path() / "out").string() +
-                              " --run-id taken" + std::to_string(getpid()) + " --status-port " + taken);
+  for (const char* command : {"coordinator", "run"}) {
+    const std::filesystem::path out = dir.path() / command;
+    const auto r = run_tasksync(std::string(command) + " " + scenario + " --out " + out.string() + " --run-id taken" +
+                                std::to_string(getpid()) + " --status-port " + taken);
+    EXPECT_EQ(r.status, 2) << command << ": " << r.output;
+    EXPECT_NE(r.output.find("--status-port " + taken + ": cannot serve 127.0.0.1:" + taken), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << command;
+  }
   close(listener);
-  EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_NE(r.output.find("--status-port " + taken + ": cannot serve 127.0.0.1:" + taken), std::string::npos)
-      << r.output;
 }
 
 TEST(Cli, SimWritesOutputsAndPrintsSummary) {

@@ -476,6 +476,41 @@ TEST(Distributed, InterruptLeavesNoProcessAndAnIncompleteSummary) {
   EXPECT_GT(s["steps"].get<long>(), 100);
 }
 
+// A run id is one run's topics: a second coordinator or launcher with the id of a live run is
+// refused (exit 2) before it starts anything or writes anything, and the live run goes on. A
+// coordinator on this host whose process is gone is no longer live: its run can be taken over.
+TEST(Distributed, SecondRunWithALiveRunIdIsRefused) {
+  const test::TempDir dir;
+  const std::string id = run_id("twice");
+  const std::string scenario = scenario_path("paper-sim-delay25.yaml");
+  const pid_t first = start_tasksync({"coordinator", scenario, "--run-id", id, "--out", (dir.path() / "first").string(),
+                                      "--timeout", "60"});
+  ASSERT_GT(first, 0);
+  for (int i = 0; i < 50 && run_tasksync("ps --run-id " + id + " --wait 0.2").output.find("coordinator") ==
+                                std::string::npos;
+       ++i) {
+  }
+  for (const char* command : {"run", "coordinator"}) {
+    const std::filesystem::path out = dir.path() / command;
+    const auto r = run_tasksync(std::string(command) + " " + scenario + " --run-id " + id + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << command << ": " << r.output;
+    EXPECT_NE(r.output.find("run id '" + id + "' is already live on DDS domain 0: its coordinator on host"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("(pid " + std::to_string(first) + ") is waiting"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << command;
+  }
+  EXPECT_EQ(processes_mentioning(id), 1);  // the first coordinator alone: the launcher started no agent
+  EXPECT_EQ(waitpid(first, nullptr, WNOHANG), 0);
+  kill(first, SIGKILL);
+  ASSERT_EQ(waitpid(first, nullptr, 0), first);
+  // Its participant outlives it until the lease ends; its pid is gone, so it is not live.
+  const auto takeover = run_tasksync("coordinator " + scenario + " --run-id " + id + " --timeout 1 --out " +
+                                     (dir.path() / "takeover").string());
+  EXPECT_EQ(takeover.status, 1) << takeover.output;  // no agent came within the second
+  EXPECT_EQ(takeover.output.find("already live"), std::string::npos) << takeover.output;
+}
+
 // However the launcher dies, its children follow: each was started with PR_SET_PDEATHSIG, so the
 // kernel sends them SIGTERM, and the coordinator still writes what it recorded.
 TEST(Distributed, KilledLauncherLeavesNothingRunning) {

@@ -65,7 +65,7 @@ bool poll_until(boost::asio::io_context& io, Done done) {
 
 TEST(StatusServerLive, HelloFirstThenTheNewestFrameAndDropsCounted) {
   boost::asio::io_context io;
-  StatusServer server(io, 0, [](const std::string&) { return std::pair<std::string, std::string>{}; });
+  StatusServer server(io, 0);
   server.set_live_hello("hello");
   LiveClient client(io, server.port());
   ASSERT_TRUE(poll_until(io, [&] { return server.live_clients() == 1 && !client.received.empty(); }));
@@ -82,7 +82,7 @@ TEST(StatusServerLive, HelloFirstThenTheNewestFrameAndDropsCounted) {
 
 TEST(StatusServerLive, ClientFramesReachTheHandlerWhole) {
   boost::asio::io_context io;
-  StatusServer server(io, 0, [](const std::string&) { return std::pair<std::string, std::string>{}; });
+  StatusServer server(io, 0);
   std::vector<std::string> heard;
   server.set_client_message_handler([&](std::string_view frame) { heard.emplace_back(frame); });
   LiveClient client(io, server.port());

@@ -297,6 +297,12 @@ int run_coordinator(const Scenario& scenario, const ProcessOptions& options, con
   dds.participant_lease = participant_lease(scenario.agents.size());
   dds.user_data = encode_announcement(announcement("coordinator", 0, options.run_id, "waiting"));
   transport::DdsTransport net(with_security(dds, scenario, kCoordinatorIdentity));
+  if (!options.run_id_checked) refuse_live_run_id(net, options);
+  // The port before any file: one that cannot be had is refused (exit 2) with nothing written.
+  std::unique_ptr<StatusServer> status_server;
+  if (options.status_port >= 0) {
+    status_server = std::make_unique<StatusServer>(io, static_cast<unsigned short>(options.status_port));
+  }
   RunRecorder recorder(scenario, out_dir);
   Coordinator coordinator(
       scenario, options, net, recorder,
@@ -313,15 +319,12 @@ int run_coordinator(const Scenario& scenario, const ProcessOptions& options, con
       [&](const char* state) {
         net.set_user_data(encode_announcement(announcement("coordinator", 0, options.run_id, state)));
       });
-  std::unique_ptr<StatusServer> status_server;
   LiveStream live(scenario);
   std::string frame;
-  if (options.status_port >= 0) {
-    status_server = std::make_unique<StatusServer>(io, static_cast<unsigned short>(options.status_port),
-                                                   [&](const std::string& target) {
-                                                     return live_view(target, scenario, options.run_id, recorder.metrics(),
-                                                                      coordinator.telemetry());
-                                                   });
+  if (status_server) {
+    status_server->set_handler([&](const std::string& target) {
+      return live_view(target, scenario, options.run_id, recorder.metrics(), coordinator.telemetry());
+    });
     status_server->set_live_hello(live.hello());
     // The page's operator frames (drag, gamepad) go to the leader like any command (docs/operator.md).
     status_server->set_client_message_handler([&](std::string_view f) { coordinator.on_operator_frame(f); });

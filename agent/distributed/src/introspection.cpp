@@ -2,11 +2,13 @@
 
 #include "tasksync/log/log.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
+#include <cerrno>
 #include <climits>
 #include <cstdio>
 #include <map>
@@ -107,6 +109,37 @@ std::optional<Announcement> decode_announcement(std::string_view user_data) {
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
   }
+}
+
+std::optional<Announcement> live_coordinator(transport::DdsTransport& net, const std::string& run_id,
+                                             std::chrono::milliseconds window) {
+  const std::string here = host_name();
+  const auto live = [&](const Announcement& a) {
+    if (a.role != "coordinator" || (a.state != "waiting" && a.state != "running")) return false;
+    return a.host != here || kill(static_cast<pid_t>(a.pid), 0) == 0 || errno != ESRCH;
+  };
+  const auto until = std::chrono::steady_clock::now() + window;
+  for (;;) {
+    for (const Announcement& a : announced(net, run_id)) {
+      if (live(a)) return a;
+    }
+    if (std::chrono::steady_clock::now() >= until) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+void refuse_live_run_id(transport::DdsTransport& net, const ProcessOptions& options) {
+  const std::optional<Announcement> other = live_coordinator(net, options.run_id);
+  if (!other) return;
+  throw ConfigError("run id '" + options.run_id + "' is already live on DDS domain " + std::to_string(options.domain) +
+                    ": its coordinator on host " + other->host + " (pid " + std::to_string(other->pid) + ") is " +
+                    other->state + "; give this run another --run-id, or end that one first (tasksync ps --run-id " +
+                    options.run_id + " lists its processes)");
+}
+
+void refuse_live_run_id(const ProcessOptions& options) {
+  transport::DdsTransport net = observer(options);
+  refuse_live_run_id(net, options);
 }
 
 int run_ps(const IntrospectionOptions& options) {

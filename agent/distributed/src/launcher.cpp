@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "tasksync/distributed/introspection.hpp"
 #include "tasksync/distributed/security.hpp"
 #include "tasksync/log/log.hpp"
 #include "tasksync/scenario/scenario.hpp"
@@ -158,6 +159,8 @@ int run_launcher(const Scenario& scenario, const LaunchOptions& o) {
   check_security_material(scenario);  // a bad file stops the run before any process starts (exit 2)
   // Every process of the run takes a participant index on this host (exit 2 if too few).
   check_participant_indices(o.process, static_cast<int>(scenario.agents.size()) + 1);
+  // A second run with a live run's id would join its topics: its agents as restarted ones.
+  if (!o.fresh_run_id) refuse_live_run_id(o.process);
   raise_open_file_limit();
   const std::string self = self_path();
 
@@ -174,7 +177,7 @@ int run_launcher(const Scenario& scenario, const LaunchOptions& o) {
   try {
     std::vector<std::string> argv{self, "coordinator"};
     for (const std::string& a : common_args(o.process)) argv.push_back(a);
-    argv.insert(argv.end(), {"--out", o.out_dir.string()});
+    argv.insert(argv.end(), {"--out", o.out_dir.string(), "--run-id-checked"});
     if (o.process.status_port >= 0) argv.insert(argv.end(), {"--status-port", std::to_string(o.process.status_port)});
     children.push_back({"coordinator", spawn(argv, 0)});
     for (const AgentSpec& agent : scenario.agents) {
@@ -215,7 +218,8 @@ int run_launcher(const Scenario& scenario, const LaunchOptions& o) {
   }
   if (!failed_part.empty()) {
     log::error("failed: " + failed_part);
-    return 1;
+    // The coordinator refused its input (it says which): so does the run.
+    return children.front().status == 2 ? 2 : 1;
   }
   return 0;
 }

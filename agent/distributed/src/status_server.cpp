@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "tasksync/scenario/config_node.hpp"
+
 namespace tasksync {
 
 namespace beast = boost::beast;
@@ -110,7 +112,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
  private:
   void answer() {
-    const auto [body, type] = handler_(std::string(request_.target()));
+    const auto [body, type] = handler_ ? handler_(std::string(request_.target())) : std::pair<std::string, std::string>{};
     response_.version(request_.version());
     response_.keep_alive(false);
     response_.result(body.empty() ? http::status::not_found : http::status::ok);
@@ -140,17 +142,19 @@ tcp::acceptor open_acceptor(boost::asio::io_context& io, unsigned short port) {
   try {
     return tcp::acceptor(io, tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port));
   } catch (const boost::system::system_error& e) {
-    throw std::runtime_error("--status-port " + std::to_string(port) + ": cannot serve 127.0.0.1:" +
+    throw ConfigError("--status-port " + std::to_string(port) + ": cannot serve 127.0.0.1:" +
                              std::to_string(port) + ": " + e.code().message());
   }
 }
 
 }  // namespace
 
-StatusServer::StatusServer(boost::asio::io_context& io, unsigned short port, Handler handler)
-    : acceptor_(open_acceptor(io, port)), handler_(std::move(handler)), live_(std::make_shared<LiveClients>()) {
+StatusServer::StatusServer(boost::asio::io_context& io, unsigned short port)
+    : acceptor_(open_acceptor(io, port)), live_(std::make_shared<LiveClients>()) {
   accept();
 }
+
+void StatusServer::set_handler(Handler handler) { handler_ = std::move(handler); }
 
 unsigned short StatusServer::port() const { return acceptor_.local_endpoint().port(); }
 

@@ -38,6 +38,22 @@ std::string encode_announcement(const Announcement& a);
 /// nullopt for USER_DATA that is not a tasksync announcement (other DDS applications, `ps` itself).
 std::optional<Announcement> decode_announcement(std::string_view user_data);
 
+/// How long a new coordinator or launcher listens for a run already live with its run id: on
+/// loopback a running coordinator is heard within 5 ms (SPDP is answered at once), so 50 times
+/// that; a LAN adds its round trips.
+inline constexpr std::chrono::milliseconds kLiveRunWindow{250};
+
+/// The coordinator of a live run (waiting or running) with this run id, heard on `net`'s domain
+/// within `window`; nullopt if there is none. One on this host whose process is gone (killed, its
+/// participant not yet expired) is not live: a coordinator restarted mid-run takes over its run.
+std::optional<Announcement> live_coordinator(transport::DdsTransport& net, const std::string& run_id,
+                                             std::chrono::milliseconds window = kLiveRunWindow);
+/// @throws ConfigError (exit 2) naming the run id, and who has it, when live_coordinator finds one.
+/// Agents with the run id are no conflict: agents started by hand wait for their coordinator.
+void refuse_live_run_id(transport::DdsTransport& net, const ProcessOptions& options);
+/// The same, from a participant of its own that only listens (the launcher, before any process).
+void refuse_live_run_id(const ProcessOptions& options);
+
 struct IntrospectionOptions {
   ProcessOptions process;  ///< domain, DDS config
   std::string run_id;      ///< only this run; empty: every run on the domain

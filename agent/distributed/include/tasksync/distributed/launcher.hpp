@@ -19,10 +19,15 @@ struct LaunchOptions {
   /// live view and the browser showing it stay responsive (docs/live-view.md). False: the agents
   /// are scheduled as any process. Real-time agents run SCHED_FIFO either way.
   bool idle_agents = true;
+  /// The run id was made for this run (unique on the host): no other run can be live with it.
+  bool fresh_run_id = false;
 };
 
 /// `scenario`: options.process's file with its overrides, loaded (the processes started load it again).
-/// @return exit status: 0 when the coordinator and every agent succeeded, else 1.
+/// A run id given by the user that a live run already has is refused before any process starts.
+/// @return exit status: 0 when the coordinator and every agent succeeded; 2 when the coordinator
+/// refused its input (a taken status port); else 1.
+/// @throws ConfigError (exit 2) for the security material, the participant indices, the run id.
 int run_launcher(const Scenario& scenario, const LaunchOptions& options);
 
 }  // namespace tasksync

@@ -33,6 +33,9 @@ struct ProcessOptions {
   /// Coordinator: serve /status and /metrics on 127.0.0.1 at this port (0: any free one, printed);
   /// -1: no status endpoint.
   int status_port = -1;
+  /// Coordinator: the launcher that started it made sure no run with this run id is live, so it
+  /// does not listen for one again (refuse_live_run_id).
+  bool run_id_checked = false;
 };
 
 /// The DDS participant lease of every tasksync process [s] (docs/reliability.md): shorter than

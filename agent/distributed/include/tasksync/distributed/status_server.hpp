@@ -23,10 +23,13 @@ class StatusServer {
   static constexpr std::size_t kMaxClientFrame = 4096;
 
   /// Listens on 127.0.0.1:port (0: any free port). Served while `io` runs or is polled.
-  /// @throws boost::system::system_error when the port cannot be bound.
-  StatusServer(boost::asio::io_context& io, unsigned short port, Handler handler);
+  /// @throws ConfigError naming the port when it cannot be had (taken, or privileged).
+  StatusServer(boost::asio::io_context& io, unsigned short port);
   unsigned short port() const;
 
+  /// Answers GET requests (none set: 404); set it before `io` runs (bound first, so that a port that cannot be
+  /// had is refused before the run writes anything).
+  void set_handler(Handler handler);
   /// The first frame every /live client gets (the scene); set it before `io` runs.
   void set_live_hello(std::string hello);
   /// Receives every text frame a /live client sends, whole, in arrival order, on the thread that
