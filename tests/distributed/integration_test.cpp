@@ -643,6 +643,37 @@ TEST(Distributed, OperatorRecordedInRealTimeReplaysInSimAndVirtualClock) {
 }
 
 
+// A flood of operator frames (10 000 in 0.22 s, a script as the page would send them) costs DDS
+// at most the leader's rate (operator-target: 100/s): the coordinator keeps the newest, counts
+// the ones it replaced and never queues them. The leader still gets the burst's last command.
+TEST(Distributed, OperatorFloodIsCutToTheLeadersRateBeforeDds) {
+  const test::TempDir dir;
+  const std::filesystem::path script = dir.path() / "flood.txt";
+  constexpr int kFrames = 10000;
+  {
+    std::ofstream out(script);
+    for (int k = 0; k < kFrames; ++k) {
+      out << 1.0 + 2.2e-5 * k << R"( {"type":"operator","target":[1.3,)" << 0.9 + 1e-5 * k << R"(],"active":true})"
+          << "\n";
+    }
+  }
+  const auto run = run_tasksync("run " + scenario_path("operator-target.yaml") + " --set duration=2.0 --set operator.script=" +
+                                script.string() + " --run-id " + run_id("OperatorFlood") + " --out " +
+                                (dir.path() / "run").string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const nlohmann::json op = test::read_json(dir.path() / "run" / "summary.json")["operator"];
+  EXPECT_EQ(op["frames"], kFrames);
+  const long sent = op["frames_sent"].get<long>();
+  EXPECT_GE(sent, 1);
+  EXPECT_LE(sent, 0.22 / 0.01 + 2) << op;  // one per 10 ms of scenario time, plus the burst's last
+  EXPECT_EQ(op["frames_superseded"].get<long>(), kFrames - sent) << op;
+  EXPECT_LE(op["received"].get<long>(), sent);
+  // The newest frame reached the leader: its last applied command is the script's last target.
+  const test::Csv csv = test::read_csv(dir.path() / "run" / "operator.csv");
+  ASSERT_GT(csv.rows(), 0u);
+  EXPECT_NEAR(csv.columns.at("target1").back(), 0.9 + 1e-5 * (kFrames - 1), 1e-9);
+}
+
 // Force mode replays the same way: the shipped recording (commands are positions in either mode)
 // through operator-force in `sim` and in `run --clock virtual`, bit for bit.
 TEST(Distributed, OperatorForceReplayUnderTheVirtualClockEqualsSim) {

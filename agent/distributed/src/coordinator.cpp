@@ -78,8 +78,13 @@ double Coordinator::scenario_time() const {
 void Coordinator::on_operator_frame(std::string_view frame) {
   const OperatorSpec& op = s_.operator_spec;
   if (!op.enabled() || !op.trace.empty() || !collecting_) return;
-  const std::optional<OperatorCommand> command = console_.parse(frame, scenario_time(), realtime_ns());
+  if (console_.submit(frame)) publish_operator_command();
+}
+
+void Coordinator::publish_operator_command() {
+  const std::optional<OperatorCommand> command = console_.next(scenario_time(), realtime_ns());
   if (!command) return;
+  const OperatorSpec& op = s_.operator_spec;
   wire::RunControlMsg m;
   m.set_kind(wire::RunControlMsg::OPERATOR);
   m.set_run_id(options_.run_id);
@@ -209,6 +214,7 @@ void Coordinator::collect() {
     poll(std::max(std::chrono::milliseconds(0),
                   std::chrono::ceil<std::chrono::milliseconds>(pass + kCollectPass - SteadyClock::now())));
     feed_operator_script();
+    publish_operator_command();  // the newest of a burst, once the rate allows
     if (!telemetry_.failure().empty()) failure_ = telemetry_.failure();
     if (realtime_) steps.record_without_silent(SteadyClock::now(), kAgentLostAfter);
     const auto now = SteadyClock::now();

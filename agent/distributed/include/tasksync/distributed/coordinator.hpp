@@ -70,7 +70,8 @@ class Coordinator {
   /// STOP said it: "ok", "failed" or "incomplete".
   const std::string& run_state() const { return run_state_; }
   /// One text frame from the live page's WebSocket (the StatusServer's callback, on this thread):
-  /// parsed and checked, then published to the operator's leader (docs/operator.md). Ignored
+  /// parsed and checked, then published to the operator's leader (docs/operator.md), at most at
+  /// its rate: the newest of a burst goes out once the rate allows. Ignored
   /// without an operator, while replaying a trace, and outside the collect phase.
   void on_operator_frame(std::string_view frame);
 
@@ -94,6 +95,8 @@ class Coordinator {
   double scenario_time() const;
   /// Feeds operator.script's frames that are due by scenario_time().
   void feed_operator_script();
+  /// The console's pending command, if the rate allows it now, to the leader.
+  void publish_operator_command();
 
   const Scenario& s_;
   const ProcessOptions& options_;
