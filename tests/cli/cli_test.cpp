@@ -137,6 +137,22 @@ TEST(Cli, SimWritesOutputsAndPrintsSummary) {
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "timeseries.csv"));
 }
 
+// An output that cannot be written (here timeseries.csv on a full disk, /dev/full) fails the
+// run: exit 1, and summary.json, written last, says which file and why.
+TEST(Cli, UnwritableOutputFailsTheRunAndSummaryJsonSaysWhich) {
+  const test::TempDir dir;
+  std::filesystem::create_symlink("/dev/full", dir.path() / "timeseries.csv");
+  const auto r = run_tasksync("sim " + scenario_path("paper-sim-delay25.yaml") + " --set duration=1 --out " +
+                              dir.path().string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  const std::string expected = (dir.path() / "timeseries.csv").string() + ": write failed";
+  EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+  const nlohmann::json s = test::read_json(dir.path() / "summary.json");
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_EQ(s["error"], expected);
+  EXPECT_EQ(s["steps"], 1001);  // the run itself went to its end
+}
+
 // summary.json keys its agents by id string (1, 10, 11, ..., 2); the printed table is in id order.
 TEST(Cli, SummaryListsAgentsInIdOrder) {
   const test::TempDir dir;

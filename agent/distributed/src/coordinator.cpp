@@ -107,7 +107,12 @@ int Coordinator::run(SteadyClock::time_point wall_start) {
   wait_for_agents();
   start();
   if (start_wall_ns_ != 0) announce_("running");  // START sent, or resumed
-  collect();
+  try {
+    collect();
+  } catch (const std::exception& e) {  // whatever stopped it, the agents hear STOP and summary.json says so
+    collecting_ = false;
+    failure_ = std::string("the coordinator stopped collecting: ") + e.what();
+  }
   stop();
   const int status = summarize(wall_start);
   announce_("done");

@@ -113,20 +113,32 @@ void RunRecorder::record(std::span<const StepTelemetry> agents) {
 }
 
 nlohmann::json RunRecorder::finish(nlohmann::json run_keys, double wall_seconds, const SummaryAdditions& additions) {
-  csv_.close();
-  const bool links_ok = std::ferror(links_csv_) == 0 && std::fclose(links_csv_) == 0;
-  links_csv_ = nullptr;
-  if (!links_ok) throw std::runtime_error((out_dir_ / "links.csv").string() + ": write failed");
-  if (operator_csv_) {
-    const bool operator_ok = std::ferror(operator_csv_) == 0 && std::fclose(operator_csv_) == 0;
-    operator_csv_ = nullptr;
-    if (!operator_ok) throw std::runtime_error((out_dir_ / "operator.csv").string() + ": write failed");
+  // A file that could not be written (a full disk) fails the run, and summary.json, written
+  // last, says which: a script reading it learns why the run has no complete outputs.
+  std::string write_failed;
+  const auto failed = [&](const std::string& what) { write_failed += (write_failed.empty() ? "" : "; ") + what; };
+  try {
+    csv_.close();
+  } catch (const std::runtime_error& e) {
+    failed(e.what());
   }
+  const auto close = [&](std::FILE*& file, const char* name) {
+    if (!file) return;
+    if (std::ferror(file) != 0 || std::fclose(file) != 0) failed((out_dir_ / name).string() + ": write failed");
+    file = nullptr;
+  };
+  close(links_csv_, "links.csv");
+  close(operator_csv_, "operator.csv");
   nlohmann::json summary = {{"scenario", scenario_.name},  {"scenario_file", scenario_.file},
                             {"duration", scenario_.duration}, {"dt", scenario_.dt},
                             {"steps", recorded_},             {"sync_law", to_string(scenario_.law)},
                             {"Ks", scenario_.ks}};
   summary.update(run_keys);
+  if (!write_failed.empty()) {
+    const std::string before = summary.value("error", std::string());
+    summary["status"] = "failed";
+    summary["error"] = before.empty() ? write_failed : before + "; " + write_failed;
+  }
   // Provenance (docs/provenance.md): what code and which resolved scenario made this output.
   summary["tasksync_version"] = build_info().version;
   summary["git_revision"] = build_info().revision_label();
@@ -150,6 +162,7 @@ nlohmann::json RunRecorder::finish(nlohmann::json run_keys, double wall_seconds,
   std::ofstream file(path);
   file << summary.dump(2) << '\n';
   if (!file) throw std::runtime_error(path.string() + ": write failed");
+  if (!write_failed.empty()) throw std::runtime_error(write_failed);
   return summary;
 }
 

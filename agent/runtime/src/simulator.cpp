@@ -32,22 +32,28 @@ SimulationResult run_simulation(const Scenario& s, const std::filesystem::path& 
 
   SimulationResult result;
   const long steps = s.steps();
-  for (long k = 0; k <= steps && result.ok; ++k) {
-    // Phase 1: every agent's r_i(t_k), handed to its neighbours in memory.
-    for (std::size_t i = 0; i < nodes.size() && result.ok; ++i) {
-      const StepStatus status = nodes[i]->begin_step(k, outputs[i]);
-      if (status != StepStatus::kOk) {
-        result.ok = false;
-        result.error = "agent " + std::to_string(nodes[i]->id()) + " at t = " +
-                       std::to_string(k * s.dt) + " s: " + describe(status);
+  long k = 0;
+  try {
+    for (; k <= steps && result.ok; ++k) {
+      // Phase 1: every agent's r_i(t_k), handed to its neighbours in memory.
+      for (std::size_t i = 0; i < nodes.size() && result.ok; ++i) {
+        const StepStatus status = nodes[i]->begin_step(k, outputs[i]);
+        if (status != StepStatus::kOk) {
+          result.ok = false;
+          result.error = "agent " + std::to_string(nodes[i]->id()) + " at t = " + std::to_string(k * s.dt) +
+                         " s: " + describe(status);
+        }
       }
+      if (!result.ok) break;
+      for (auto& node : nodes) node->receive_all(outputs);
+      // Phase 2: tau_i from r_j(t - T_ji(t)), u, telemetry, advance.
+      for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i]->finish_step(k, k == steps, telemetry[i]);
+      recorder.record(telemetry);
+      if (progress && k % 500 == 0) progress({k * s.dt, s.duration, recorder.metrics().worst_sync_error()});
     }
-    if (!result.ok) break;
-    for (auto& node : nodes) node->receive_all(outputs);
-    // Phase 2: tau_i from r_j(t - T_ji(t)), u, telemetry, advance.
-    for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i]->finish_step(k, k == steps, telemetry[i]);
-    recorder.record(telemetry);
-    if (progress && k % 500 == 0) progress({k * s.dt, s.duration, recorder.metrics().worst_sync_error()});
+  } catch (const std::exception& e) {  // whatever stopped it, the run says so in summary.json
+    result.ok = false;
+    result.error = "at t = " + std::to_string(static_cast<double>(k) * s.dt) + " s: " + e.what();
   }
   // In memory every sample sent is received: `sent` is what the sender published.
   const long sent = recorder.steps_recorded();

@@ -36,7 +36,8 @@ class RunRecorder {
 
   /// Closes timeseries.csv (and operator.csv) and writes summary.json: `run_keys` (mode, clock,
   /// status, run_id, ...), the provenance keys, then the metrics with `additions`, and
-  /// wall_seconds. Returns the summary.
+  /// wall_seconds. Returns the summary. @throws std::runtime_error naming the files that could
+  /// not be written, after summary.json says so ("status": "failed", "error").
   nlohmann::json finish(nlohmann::json run_keys, double wall_seconds, const SummaryAdditions& additions = {});
 
  private:
