@@ -224,13 +224,27 @@ std::string invalid_point_run_id(const std::filesystem::path& scenario, const st
   return sha256_hex(text + "\n" + build_info().version).substr(0, 16);
 }
 
-std::vector<Point> expand_points(const Campaign& c) {
-  std::vector<size_t> sizes;
-  size_t combinations = 1;
+std::uint64_t point_count(const Campaign& c) {
+  std::uint64_t count = static_cast<std::uint64_t>(c.repeat);
+  std::string product;  // "4 x 9 x 2 values x 3 repeats"
+  bool overflow = false;
   for (const Axis& a : c.axes) {
-    sizes.push_back(a.values.size());
-    combinations *= a.values.size();
+    product += std::to_string(a.values.size()) + (&a == &c.axes.back() ? " values x " : " x ");
+    overflow = overflow || __builtin_mul_overflow(count, static_cast<std::uint64_t>(a.values.size()), &count);
   }
+  product += std::to_string(c.repeat) + (c.repeat == 1 ? " repeat" : " repeats");
+  if (overflow || count > kMaxPoints) {
+    throw ConfigError(c.file.string() + ": vary: " + (overflow ? "more than 2^64" : std::to_string(count)) +
+                      " points (" + product + "), and a campaign has at most " + std::to_string(kMaxPoints) +
+                      " (kMaxPoints): expected fewer values or repeats, or several campaigns");
+  }
+  return count;
+}
+
+std::vector<Point> expand_points(const Campaign& c) {
+  const size_t combinations = point_count(c) / static_cast<std::uint64_t>(c.repeat);
+  std::vector<size_t> sizes;
+  for (const Axis& a : c.axes) sizes.push_back(a.values.size());
   std::vector<Point> points;
   std::map<std::string, int> index_of_id;
   for (size_t combination = 0; combination < combinations; ++combination) {

@@ -80,6 +80,18 @@ std::filesystem::path point_file(const std::filesystem::path& dir, const std::st
   return run_dir(dir, run_id) / "point.json";
 }
 
+void check_same_campaign(const std::filesystem::path& where, const std::string& held_file,
+                         const std::string& held_sha256, const Plan& plan) {
+  if (held_sha256 == plan.campaign_sha256) return;
+  // The names may be equal (the file was edited since): the hashes say what differs.
+  throw ConfigError(where.string() + ": holds the campaign " + held_file + " with contents of sha256 " +
+                    held_sha256.substr(0, 12) + ", and " + plan.campaign_file + " now has sha256 " +
+                    plan.campaign_sha256.substr(0, 12) +
+                    ": a campaign directory belongs to one campaign file's contents, compared by sha256, not "
+                    "by path; expected another --out directory, or the file as it was (campaign_text in " +
+                    where.string() + ")");
+}
+
 void write_atomically(const std::filesystem::path& file, const std::string& text) {
   const std::filesystem::path tmp = file.string() + ".tmp" + std::to_string(getpid());
   {

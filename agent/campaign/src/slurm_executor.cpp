@@ -84,13 +84,18 @@ std::string sbatch_script(const std::filesystem::path& dir, const std::vector<st
   return s.str();
 }
 
-std::string submit_slurm(const std::filesystem::path& dir, const std::vector<const Point*>& todo,
-                         const SlurmOptions& options, const std::string& self_exe) {
+std::string find_sbatch() {
   const std::string sbatch = find_on_path("sbatch");
   if (sbatch.empty()) {
     throw ConfigError("--executor slurm: sbatch not found on PATH: expected Slurm's client commands "
                       "(run on a login node of the cluster; Debian: slurm-client)");
   }
+  return sbatch;
+}
+
+std::string submit_slurm(const std::filesystem::path& dir, const std::vector<const Point*>& todo,
+                         const SlurmOptions& options, const std::string& self_exe) {
+  const std::string sbatch = find_sbatch();
   const std::filesystem::path shared = std::filesystem::absolute(dir).lexically_normal();
   const int limit = options.tasks > 0 ? options.tasks : kMaxArrayTasks;
   const int tasks = std::min(limit, static_cast<int>(todo.size()));

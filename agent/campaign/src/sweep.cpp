@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include "tasksync/campaign/database.hpp"
@@ -183,19 +184,20 @@ int execute_local(const std::filesystem::path& dir, const std::vector<const Poin
 }  // namespace
 
 int run_sweep(const SweepOptions& options) {
+  // Every refusal (exit 2) comes before the first write: a refused sweep leaves DIR as it was,
+  // or absent. The database, opened last, refuses only a file that was there, unchanged.
   const Campaign campaign = load_campaign(options.campaign_file);
   const std::filesystem::path& dir = options.out_dir;
-  std::filesystem::create_directories(dir);
   Plan plan = make_plan(campaign, {});
   if (std::filesystem::exists(plan_file(dir))) {
     const Plan earlier = read_plan(dir);
-    if (earlier.campaign_sha256 != plan.campaign_sha256) {
-      throw ConfigError(plan_file(dir).string() + ": holds the campaign " + earlier.campaign_file +
-                        ", not the contents of " + campaign.file.string() + ": expected another --out directory");
-    }
+    check_same_campaign(plan_file(dir), earlier.campaign_file, earlier.campaign_sha256, plan);
   }
-  CampaignDatabase db(dir / "campaign.sqlite", plan);
+  const bool slurm = options.executor == Executor::kSlurm;
+  if (slurm) find_sbatch();
   plan.points = expand_points(campaign);
+  std::filesystem::create_directories(dir);
+  CampaignDatabase db(dir / "campaign.sqlite", plan);
   write_plan(dir, plan);
   import_existing(dir, plan, db);
 
@@ -211,7 +213,6 @@ int run_sweep(const SweepOptions& options) {
     if (row == rows.end() || (row->second != "ok" && options.retry_failed)) todo.push_back(&p);
   }
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
-  const bool slurm = options.executor == Executor::kSlurm;
   std::printf("campaign %s: %zu points, %d recorded (%d failed), %zu to run (%s) into %s\n", campaign.file.c_str(),
               plan.points.size(), recorded, recorded_failed, todo.size(),
               slurm ? "as a Slurm job array" : (std::to_string(jobs) + " at a time").c_str(), dir.c_str());
@@ -246,10 +247,23 @@ int run_sweep(const SweepOptions& options) {
 
 int collect(const std::filesystem::path& dir) {
   const Plan plan = read_plan(dir);
-  CampaignDatabase db(dir / "campaign.sqlite", plan);
-  import_existing(dir, plan, db);
-  db.export_csv(dir / "results.csv");
-  return static_cast<int>(db.statuses().size());
+  const std::filesystem::path file = dir / "campaign.sqlite";
+  std::unique_ptr<CampaignDatabase> db;
+  try {
+    db = std::make_unique<CampaignDatabase>(file, plan);
+  } catch (const DamagedDatabase& e) {
+    // Kept for a look, with its journal should it have one; the new file is built from point.json.
+    const std::filesystem::path damaged = file.string() + ".damaged";
+    std::filesystem::rename(file, damaged);
+    const std::filesystem::path journal = file.string() + "-journal";
+    if (std::filesystem::exists(journal)) std::filesystem::rename(journal, damaged.string() + "-journal");
+    log::warn(file.string() + ": damaged: " + e.reason() + "; kept as " + damaged.string() +
+              ", rebuilt from the point.json files of " + plan_file(dir).string());
+    db = std::make_unique<CampaignDatabase>(file, plan);
+  }
+  import_existing(dir, plan, *db);
+  db->export_csv(dir / "results.csv");
+  return static_cast<int>(db->statuses().size());
 }
 
 }  // namespace tasksync::campaign

@@ -3,6 +3,7 @@
 // groups), how many seeded repeats, sim or run, and the summary.json metrics to keep. Expanded
 // into points, each one resolved scenario with a run id.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -49,12 +50,22 @@ struct Point {
   int repeat = 0;
 };
 
+/// The most points a campaign may have, grid points times repeats: the planner loads every
+/// point's scenario (3-7 ms each for the shipped ones) and plan.json lists every one (200-250
+/// bytes each), so 100 000 points plan in 5-12 minutes into some 25 MB.
+inline constexpr std::uint64_t kMaxPoints = 100000;
+
+/// The campaign's point count, the product of its axes' sizes and the repeats, in 64 bits with
+/// overflow checks. @throws ConfigError naming the file, the count and kMaxPoints when above it.
+std::uint64_t point_count(const Campaign& campaign);
+
 /// Parses and validates a campaign file. @throws ConfigError naming the file and the key.
 Campaign load_campaign(const std::filesystem::path& file);
 
 /// Every point, grid order (the first axis slowest, repeats fastest). A point whose scenario
 /// `load_scenario` rejects still gets a run id (from its `--set` list) and fails when run.
-/// @throws ConfigError when two points resolve to the same scenario (a varied key with no effect).
+/// @throws ConfigError when there are more than kMaxPoints (point_count), before any is made, or
+/// when two points resolve to the same scenario (a varied key with no effect).
 std::vector<Point> expand_points(const Campaign& campaign);
 
 /// The run id of a point whose scenario does not load: sha256 of the scenario path, the `--set`

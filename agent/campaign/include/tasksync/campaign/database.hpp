@@ -12,15 +12,30 @@
 #include <nlohmann/json.hpp>
 
 #include "tasksync/campaign/plan.hpp"
+#include "tasksync/scenario/config_node.hpp"
 
 struct sqlite3;
 
 namespace tasksync::campaign {
 
+/// DIR/campaign.sqlite is not a whole database of the campaign: truncated or overwritten (SQLite
+/// finds it corrupt or not a database), other tables or columns, or a row for a point that
+/// exists neither in DIR/plan.json nor as DIR/runs/<id>/point.json. Nothing is lost: the
+/// database only indexes the point.json files, and `tasksync sweep --collect DIR` rebuilds it.
+class DamagedDatabase : public ConfigError {
+ public:
+  DamagedDatabase(const std::filesystem::path& file, const std::string& reason);
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string reason_;
+};
+
 class CampaignDatabase {
  public:
-  /// Opens (creating if missing) DIR/campaign.sqlite for `plan`'s campaign: creates the tables
-  /// and the campaign row on first use. @throws ConfigError when it holds another campaign.
+  /// Opens DIR/campaign.sqlite for `plan`'s campaign, creating it with its tables and campaign
+  /// row when missing. An existing file is checked before anything is written, and a refusal
+  /// leaves it as it was. @throws ConfigError when it holds another campaign; DamagedDatabase.
   CampaignDatabase(const std::filesystem::path& file, const Plan& plan);
   ~CampaignDatabase();
   CampaignDatabase(const CampaignDatabase&) = delete;
@@ -37,6 +52,8 @@ class CampaignDatabase {
 
  private:
   void exec(const std::string& sql) const;
+  /// Refuses an existing file that is not a whole database of the plan's campaign.
+  void check_existing() const;
   sqlite3* db_ = nullptr;
   const Plan& plan_;
   std::filesystem::path file_;

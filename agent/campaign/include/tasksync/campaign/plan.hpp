@@ -37,6 +37,12 @@ void write_plan(const std::filesystem::path& dir, const Plan& plan);
 /// @throws ConfigError when DIR/plan.json is missing or malformed.
 Plan read_plan(const std::filesystem::path& dir);
 
+/// @throws ConfigError when `where` (a DIR's plan.json or database), which holds the campaign
+/// `held_file` whose text had sha256 `held_sha256`, is not `plan`'s: a campaign directory belongs
+/// to the contents of one campaign file, compared by sha256 (an edited file is another campaign).
+void check_same_campaign(const std::filesystem::path& where, const std::string& held_file,
+                         const std::string& held_sha256, const Plan& plan);
+
 /// Writes `text` to `file` atomically: readers see the old file or the whole new one.
 void write_atomically(const std::filesystem::path& file, const std::string& text);
 

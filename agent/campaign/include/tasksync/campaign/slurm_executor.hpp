@@ -28,6 +28,9 @@ struct SlurmOptions {
 std::string sbatch_script(const std::filesystem::path& dir, const std::vector<std::string>& run_ids, int tasks,
                           const std::string& self_exe);
 
+/// sbatch as found on PATH. @throws ConfigError when it is not there.
+std::string find_sbatch();
+
 /// Writes DIR/slurm/sweep.sbatch for `todo` and submits it with sbatch; prints the job id. With
 /// `wait`, returns once every array task has ended. @return the job id.
 /// @throws ConfigError when sbatch is not on PATH; std::runtime_error with sbatch's own error
