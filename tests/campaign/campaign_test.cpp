@@ -140,6 +140,39 @@ TEST(Campaign, BadFilesNameTheFileAndTheKey) {
   }
 }
 
+/// `vary:` with one key per size, each with that many values.
+std::string axes_of(const std::vector<int>& sizes) {
+  std::string text = "vary:\n";
+  for (size_t a = 0; a < sizes.size(); ++a) {
+    text += "  sync.key" + std::to_string(a) + ": [0";
+    for (int v = 1; v < sizes[a]; ++v) text += ", " + std::to_string(v);
+    text += "]\n";
+  }
+  return text;
+}
+
+// Points are counted before any is made, in 64 bits with overflow checks (issue 27): a product
+// that wraps to 0 unchecked (2^12 * 2^11 * 2^11 * 2^30 = 2^64) is refused, as is one past the limit.
+TEST(Campaign, PointsAreCountedWithoutOverflowAndBoundedByTheLimit) {
+  TempDir dir;
+  const auto count = [&](const std::string& body) { return point_count(load_campaign(dir.write("c.yaml", campaign_text(body)))); };
+  EXPECT_EQ(count("metrics: [a]\n" + axes_of({4, 9, 2}) + "repeat: 3\n"), 216u);
+  EXPECT_EQ(count("metrics: [a]\nrepeat: 100000\n"), kMaxPoints);
+  EXPECT_EQ(count("metrics: [a]\nrepeat: 1000\n" + axes_of({10, 10})), kMaxPoints);
+  const std::vector<std::pair<std::string, std::string>> refused{
+      {"repeat: 100001\n", "c.yaml: repeat: 100001 points (100001 repeats)"},
+      {"repeat: 1001\n" + axes_of({10, 10}), "c.yaml: vary: 100100 points (10 x 10 values x 1001 repeats)"},
+      {"repeat: 1073741824\n" + axes_of({4096, 2048, 2048}),
+       "c.yaml: vary: at least 2^64 points (4096 x 2048 x 2048 values x 1073741824 repeats)"},
+      {axes_of({10000, 10000, 10000}), "c.yaml: vary: 1000000000000 points (10000 x 10000 x 10000 values x 1 repeat)"},
+  };
+  for (const auto& [body, message] : refused) {
+    const std::string error = error_of(dir, campaign_text("metrics: [a]\n" + body));
+    EXPECT_NE(error.find(message), std::string::npos) << error;
+    EXPECT_NE(error.find("a campaign has at most 100000 (kMaxPoints)"), std::string::npos) << error;
+  }
+}
+
 TEST(Campaign, MetricsArePathsOrAggregatesOverMembers) {
   const nlohmann::json summary = nlohmann::json::parse(R"({
     "sync_settle_time": 11.5, "status": "ok", "never": null,

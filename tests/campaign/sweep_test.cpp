@@ -7,12 +7,16 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sqlite3.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <chrono>
+#include <functional>
+#include <random>
 #include <thread>
 
 #include "runtime/run_helpers.hpp"
+#include "tasksync/scenario/provenance.hpp"
 
 extern char** environ;
 
@@ -22,6 +26,7 @@ namespace {
 using test::run_tasksync;
 using test::scenario_path;
 using test::TempDir;
+using test::tree_listing;
 
 std::vector<std::vector<std::string>> query(const std::filesystem::path& db_file, const std::string& sql) {
   sqlite3* db = nullptr;
@@ -58,6 +63,25 @@ std::string file_bytes(const std::filesystem::path& file) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// Runs `sql` on the database as a user's sqlite3 would, to damage it.
+void modify(const std::filesystem::path& db_file, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(db_file.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  sqlite3_close(db);
+}
+
+/// A vary: of `axes` keys with `values` values each: values^axes points, in a few hundred kB.
+std::string grid(int axes, int values) {
+  std::string text = "vary:\n";
+  for (int a = 0; a < axes; ++a) {
+    text += "  sync.key" + std::to_string(a) + ": [0";
+    for (int v = 1; v < values; ++v) text += ", " + std::to_string(v);
+    text += "]\n";
+  }
+  return text;
 }
 
 size_t point_files(const std::filesystem::path& dir) {
@@ -144,6 +168,141 @@ TEST_F(Sweep, AnotherCampaignIntoTheSameDirectoryExitsWithTwo) {
                                 " --out " + (dir_.path() / "bad").string());
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("bad.yaml: repeat: expected an integer >= 1"), std::string::npos) << bad.output;
+}
+
+// A sweep refused with exit 2 changes nothing on disk (issue 27): into a new --out it creates no
+// directory, and a DIR that holds a campaign stays byte for byte as it was.
+TEST_F(Sweep, RefusedSweepsLeaveTheTreeAsItWas) {
+  const std::filesystem::path fresh = dir_.path() / "fresh";
+  const std::vector<std::pair<std::string, std::string>> files{
+      {"scenario: short.yaml\nrepeat: 0\nmetrics: [a]\n", "bad.yaml: repeat: expected an integer >= 1"},
+      {"scenario: short.yaml\nvary: {sync.Ks: [5, 5]}\nmetrics: [a]\n", "bad.yaml: vary: points 0 and 1 resolve to the same"},
+      {"scenario: short.yaml\n" + grid(3, 10000) + "metrics: [a]\n",
+       "bad.yaml: vary: 1000000000000 points (10000 x 10000 x 10000 values x 1 repeat), and a campaign has at most 100000 "
+       "(kMaxPoints)"},
+      {"scenario: short.yaml\nrepeat: 3\n" + grid(5, 10000) + "metrics: [a]\n",  // 3e20 > 2^64
+       "bad.yaml: vary: at least 2^64 points (10000 x 10000 x 10000 x 10000 x 10000 values x 3 repeats)"},
+  };
+  const auto before = tree_listing(dir_.path());
+  for (const auto& [text, message] : files) {
+    const auto r = run_tasksync("sweep " + dir_.write("bad.yaml", text) + " --out " + fresh.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(fresh)) << message;
+  }
+  std::filesystem::remove(dir_.path() / "bad.yaml");
+  EXPECT_EQ(tree_listing(dir_.path()), before);
+  // 10^12 and 2^64 points were counted, not expanded: no child grew past what loading takes.
+  rusage children{};
+  getrusage(RUSAGE_CHILDREN, &children);
+  EXPECT_LT(children.ru_maxrss, 256 * 1024) << "kB";
+
+  const std::string no_sbatch = "PATH=/nonexistent " + std::string(TASKSYNC_BIN) + " sweep " + campaign_ +
+                                " --executor slurm --out ";
+  auto r = test::run_command(no_sbatch + fresh.string() + " 2>&1");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("sbatch not found on PATH"), std::string::npos) << r.output;
+  r = run_tasksync("sweep --collect " + fresh.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(fresh));
+
+  // A DIR that holds the campaign: every refusal leaves it as it was.
+  ASSERT_EQ(sweep().status, 0);
+  const auto done = tree_listing(out_);
+  const std::string other = dir_.write("other.yaml", "scenario: short.yaml\nvary: {sync.Ks: [7]}\nmetrics: [a]\n");
+  for (const std::string& command : {"sweep " + other + " --out " + out_.string(),
+                                     "sweep " + dir_.write("bad.yaml", "scenario: short.yaml\nmetrics: []\n") +
+                                         " --out " + out_.string(),
+                                     "sweep " + campaign_ + " --out " + out_.string() + " --slurm-tasks 2",
+                                     "sweep --point 0123456789abcdef " + out_.string()}) {
+    r = run_tasksync(command);
+    EXPECT_EQ(r.status, 2) << command << ": " << r.output;
+    EXPECT_EQ(tree_listing(out_), done) << command;
+  }
+  r = test::run_command(no_sbatch + out_.string() + " 2>&1");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(tree_listing(out_), done);
+  std::filesystem::remove(out_ / "plan.json");  // now the database is what refuses another campaign
+  const auto without_plan = tree_listing(out_);
+  r = run_tasksync("sweep " + other + " --out " + out_.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(db().string() + ": holds the campaign"), std::string::npos) << r.output;
+  EXPECT_EQ(tree_listing(out_), without_plan);
+}
+
+// Issue 27's example: a campaign refused with exit 2 locked its --out directory, and once the
+// file was fixed the sweep said "holds the campaign same.yaml, not same.yaml".
+TEST_F(Sweep, ARefusedCampaignLocksNothingAndAnEditedOneIsNamedByItsHash) {
+  const std::filesystem::path out = dir_.path() / "same";
+  const std::string same = dir_.write("same.yaml", "scenario: short.yaml\nvary: {sync.Ks: [5, 5]}\nmetrics: [a]\n");
+  auto r = run_tasksync("sweep " + same + " --out " + out.string());
+  ASSERT_EQ(r.status, 2) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const std::string fixed = "scenario: short.yaml\nvary: {sync.Ks: [5, 6]}\nmetrics: [a]\n";
+  dir_.write("same.yaml", fixed);
+  r = run_tasksync("sweep " + same + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+
+  const std::string edited = "scenario: short.yaml\nvary: {sync.Ks: [5, 7]}\nmetrics: [a]\n";
+  dir_.write("same.yaml", edited);
+  const auto before = tree_listing(out);
+  r = run_tasksync("sweep " + same + " --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find((out / "plan.json").string() + ": holds the campaign " + same + " with contents of sha256 " +
+                          sha256_hex(fixed).substr(0, 12) + ", and " + same + " now has sha256 " +
+                          sha256_hex(edited).substr(0, 12)),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("compared by sha256, not by path"), std::string::npos) << r.output;
+  EXPECT_EQ(tree_listing(out), before);
+}
+
+// A damaged database (truncated, garbage, another schema, a row for no point) is refused naming
+// the file and the fix, and --collect rebuilds it from the point.json files: the same rows.
+TEST_F(Sweep, DamagedDatabaseIsNamedWithItsFixAndCollectRebuildsIt) {
+  ASSERT_EQ(sweep().status, 0);
+  const auto rows = query(db(), "SELECT * FROM runs ORDER BY point");
+  ASSERT_EQ(rows.size(), 8u);
+  const std::string csv = file_bytes(out_ / "results.csv");
+  const std::vector<std::tuple<std::string, std::function<void()>, std::string>> damages{
+      {"truncated", [&] { std::filesystem::resize_file(db(), std::filesystem::file_size(db()) / 2); },
+       "damaged: SQLite: database disk image is malformed"},
+      {"garbage",
+       [&] {
+         std::mt19937 random(27);
+         std::string junk(20000, '\0');
+         for (char& c : junk) c = static_cast<char>(random());
+         std::ofstream(db(), std::ios::binary | std::ios::trunc) << junk;
+       },
+       "damaged: SQLite: file is not a database"},
+      {"wrong schema", [&] { modify(db(), "ALTER TABLE runs DROP COLUMN lambda2"); },
+       "damaged: table runs: expected the columns run_id, point, sync_Ks, sync_d, repeat, sets, status, error, "
+       "wall_seconds, lambda2, sync_settle_time, max_pairs_sync_error_rms, mean_agents_tracking_error_final, got "
+       "run_id, point, sync_Ks, sync_d, repeat, sets, status, error, wall_seconds, sync_settle_time,"},
+      {"a row for no point",
+       [&] { modify(db(), "INSERT INTO runs (run_id, point, status) VALUES ('00000000deadbeef', 8, 'ok')"); },
+       "damaged: table runs: a row for run id '00000000deadbeef', which is no point of " + (out_ / "plan.json").string() +
+           " and has no " + (out_ / "runs" / "00000000deadbeef" / "point.json").string()},
+  };
+  for (const auto& [kind, damage, message] : damages) {
+    damage();
+    const auto before = tree_listing(out_);
+    auto r = sweep();
+    EXPECT_EQ(r.status, 2) << kind << ": " << r.output;
+    EXPECT_NE(r.output.find(db().string() + ": " + message), std::string::npos) << kind << ": " << r.output;
+    EXPECT_NE(r.output.find("rebuild it from them with `tasksync sweep --collect " + out_.string() + "`"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(tree_listing(out_), before) << kind;
+
+    r = run_tasksync("sweep --collect " + out_.string());
+    ASSERT_EQ(r.status, 0) << kind << ": " << r.output;
+    EXPECT_NE(r.output.find("kept as " + db().string() + ".damaged"), std::string::npos) << r.output;
+    EXPECT_EQ(query(db(), "SELECT * FROM runs ORDER BY point"), rows) << kind;
+    EXPECT_EQ(file_bytes(out_ / "results.csv"), csv) << kind;
+    EXPECT_EQ(query(db(), "PRAGMA integrity_check"), (std::vector<std::vector<std::string>>{{"ok"}}));
+    EXPECT_EQ(sweep().status, 0) << kind;  // and the sweep takes it again
+  }
 }
 
 // Every point's outputs are those of `tasksync sim` of the scenario with the point's --set list,

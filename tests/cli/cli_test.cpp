@@ -122,6 +122,37 @@ TEST(Cli, StatusPortOutOfRangeOrTakenIsNamed) {
       << r.output;
 }
 
+// A command refused at the check stage (exit 2) creates nothing (issue 27): no --out directory
+// when there was none, and one that holds a run stays byte for byte as it was.
+TEST(Cli, RefusedCommandsLeaveTheirOutAsItWas) {
+  const std::string scenario = scenario_path("paper-sim-delay25.yaml");
+  const std::vector<std::string> refused{
+      "sim " + scenario + " --set sync.d=0.95",
+      "sim /nonexistent/scenario.yaml",
+      "sim " + scenario + " --set fleet.count=3",
+      "run " + scenario + " --set sync.d=0.95",
+      "run " + scenario + " --dds-config nosuch",
+      "run " + scenario + " --status-port 99999",
+      "coordinator " + scenario + " --set sync.d=0.95",
+      "coordinator " + scenario + " --dds-config nosuch",
+  };
+  const test::TempDir dir;
+  const std::filesystem::path out = dir.path() / "out";
+  for (const std::string& command : refused) {
+    const auto r = run_tasksync(command + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << command << ": " << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << command;
+  }
+  ASSERT_EQ(run_tasksync("sim " + scenario + " --set duration=0.2 --out " + out.string()).status, 0);
+  const auto before = test::tree_listing(out);
+  ASSERT_TRUE(before.count("summary.json"));
+  for (const std::string& command : refused) {
+    const auto r = run_tasksync(command + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << command << ": " << r.output;
+    EXPECT_EQ(test::tree_listing(out), before) << command;
+  }
+}
+
 TEST(Cli, SimWritesOutputsAndPrintsSummary) {
   const test::TempDir dir;
   const auto r = run_tasksync("sim " + scenario_path("paper-sim-delay25.yaml") + " --set duration=1 --out " +

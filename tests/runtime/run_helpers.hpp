@@ -97,6 +97,18 @@ inline std::string read_file(const std::filesystem::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+/// Every file and folder below `dir` (itself included) by path relative to it: a file's bytes,
+/// a folder as "/". Equal listings are byte-identical trees; a missing `dir` lists as empty.
+inline std::map<std::string, std::string> tree_listing(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> tree;
+  if (!std::filesystem::exists(dir)) return tree;
+  tree["."] = "/";
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    tree[std::filesystem::relative(entry.path(), dir).string()] = entry.is_directory() ? "/" : read_file(entry.path());
+  }
+  return tree;
+}
+
 /// `sim` runs of shipped scenarios with their outputs read back, by name: a test suite runs them
 /// once in its SetUpTestSuite and its tests read them.
 class SimRuns {
