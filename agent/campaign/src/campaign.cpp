@@ -234,7 +234,7 @@ std::uint64_t point_count(const Campaign& c) {
   }
   product += std::to_string(c.repeat) + (c.repeat == 1 ? " repeat" : " repeats");
   if (overflow || count > kMaxPoints) {
-    throw ConfigError(c.file.string() + ": vary: " + (overflow ? "more than 2^64" : std::to_string(count)) +
+    throw ConfigError(c.file.string() + (c.axes.empty() ? ": repeat: " : ": vary: ") + (overflow ? "at least 2^64" : std::to_string(count)) +
                       " points (" + product + "), and a campaign has at most " + std::to_string(kMaxPoints) +
                       " (kMaxPoints): expected fewer values or repeats, or several campaigns");
   }

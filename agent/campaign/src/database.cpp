@@ -187,6 +187,7 @@ void CampaignDatabase::check_existing() const {
   if (rows != 1) throw DamagedDatabase(file_, "table campaign: expected one row, got " + std::to_string(rows));
   Statement row(db_, file_, "SELECT campaign_sha256, campaign_file FROM campaign");
   row.step();
+  if (row.text(0).size() != 64) throw DamagedDatabase(file_, "table campaign: campaign_sha256 is '" + row.text(0) + "'");
   check_same_campaign(file_, row.text(1), row.text(0), plan_);
   std::vector<std::string> expected;
   for (const auto& [name, type] : runs_columns(plan_)) expected.push_back(name);
