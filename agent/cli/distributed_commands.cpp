@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "command.hpp"
+#include "positive.hpp"
 #include "summary_print.hpp"
 #include "tasksync/distributed/agent_process.hpp"
 #include "tasksync/distributed/coordinator.hpp"
@@ -39,7 +40,7 @@ std::shared_ptr<DistributedOptions> add_distributed_options(CLI::App* cmd) {
                   "Cyclone DDS XML config file, or a deploy/cyclonedds name: loopback, lan-multicast, "
                   "lan-unicast, ... (default: TASKSYNC_DDS_CONFIG, else CYCLONEDDS_URI, else loopback)");
   cmd->add_option("--timeout", o->timeout_s, "seconds to wait for peers before failing (default 60, or 3 per agent when more)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   cmd->add_flag("--ros2", o->ros2_mirror, "mirror every agent's outputs for ROS 2 (as --set ros2.mirror=true; docs/ros2.md)");
   return o;
 }

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "positive.hpp"
 #include "tasksync/distributed/introspection.hpp"
 
 namespace tasksync::cli {
@@ -22,7 +23,7 @@ std::shared_ptr<Looking> add_introspection_options(CLI::App* cmd, double wait_s,
   cmd->add_option("--dds-config", o->options.process.dds_config,
                   "Cyclone DDS XML config file or shipped name, as for run (default: loopback)");
   cmd->add_flag("--json", o->options.json, "JSON instead of text");
-  cmd->add_option("--wait", o->wait_s, wait_help)->check(CLI::PositiveNumber);
+  cmd->add_option("--wait", o->wait_s, wait_help)->check(kPositive);
   return o;
 }
 
@@ -51,7 +52,7 @@ void add_echo_command(CLI::App& app, Commands& commands) {
   echo->add_option("agent", e->agent, "agent id")->required();
   const auto o = add_introspection_options(echo, 10.0, "seconds to wait for the agent to be running (default 10)");
   echo->add_option("--count", e->count, "stop after this many samples (default: until the agent is done)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   commands.push_back({echo, [o, e] { return run_echo(resolve(*o), e->agent, e->count); }});
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "positive.hpp"
 #include "tasksync/campaign/plan.hpp"
 #include "tasksync/campaign/sweep.hpp"
 #include "tasksync/scenario/config_node.hpp"
@@ -59,14 +60,14 @@ void add_sweep_command(CLI::App& app, Commands& commands) {
       ->required();
   swp->add_option("--out", o->sweep.out_dir, "campaign directory: plan.json, runs/, campaign.sqlite, results.csv");
   swp->add_option("--jobs", o->sweep.jobs, "points run at once (default: the number of cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   swp->add_flag("--retry-failed", o->sweep.retry_failed, "run the points recorded as failed again");
   swp->add_option("--executor", o->sweep.executor,
                   "local: child processes on this host; slurm: a Slurm job array (docs/campaigns.md#on-a-slurm-cluster)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, campaign::Executor>{
           {"local", campaign::Executor::kLocal}, {"slurm", campaign::Executor::kSlurm}}));
   swp->add_option("--slurm-tasks", o->sweep.slurm.tasks, "array tasks (default: one per point, at most 1000)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   swp->add_option("--slurm-args", o->sweep.slurm.sbatch_args,
                   "more sbatch options, split at spaces: \"--partition=short --time=1:00:00\"");
   swp->add_flag("--wait", o->sweep.slurm.wait, "with --executor slurm: wait for the job array, then collect");

@@ -163,7 +163,13 @@ def main(argv):
     parser.add_argument("--by", action="append", help="varied key with one line per value (default: the rest)")
     parser.add_argument("--facet", help="varied key with one panel per value (default none)")
     args = parser.parse_args(argv[1:])
-    plan, rows = load(args.dir)
+    try:
+        plan, rows = load(args.dir)
+    except (OSError, ValueError, KeyError, sqlite3.Error) as e:  # ValueError: plan.json not JSON
+        print(f"tasksync sweep-report: {args.dir}: not a readable campaign directory ({e}); "
+              f"if campaign.sqlite is damaged, rebuild it with `tasksync sweep --collect {args.dir}`",
+              file=sys.stderr)
+        return 2
     varied = plan["varied_keys"]
     metrics = args.metric or [m["column"] for m in plan["metrics"]]
     known = {m["column"] for m in plan["metrics"]} | {"wall_seconds", "lambda2"}

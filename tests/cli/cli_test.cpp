@@ -158,6 +158,22 @@ TEST(Cli, RefusedCommandsLeaveTheirOutAsItWas) {
   }
 }
 
+// Counts and lengths that must be positive say so, whatever the option (CLI11's own check would
+// print DBL_MAX in 309 digits as the range's end).
+TEST(Cli, NonPositiveCountsAndLengthsAreNamedPlainly) {
+  const std::string scenario = scenario_path("paper-sim-delay25.yaml");
+  for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"run " + scenario + " --timeout 0", "--timeout: expected a positive number, got 0"},
+           {"sweep x.yaml --jobs -1", "--jobs: expected a positive number, got -1"},
+           {"ps --wait nan", "--wait: expected a positive number, got nan"},
+           {"echo 1 --count 0", "--count: expected a positive number, got 0"}}) {
+    const auto r = run_tasksync(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << args << ": " << r.output;
+    EXPECT_LT(r.output.size(), 200u) << r.output;
+  }
+}
+
 TEST(Cli, SimWritesOutputsAndPrintsSummary) {
   const test::TempDir dir;
   const auto r = run_tasksync("sim " + scenario_path("paper-sim-delay25.yaml") + " --set duration=1 --out " +
@@ -430,6 +446,14 @@ TEST(Cli, SweepReportRejectsWhatIsNotACampaign) {
   r = test::run_tasksync("sweep-report " + empty.path().string() + " --colour red");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--colour"), std::string::npos) << r.output;
+  // A damaged database: named, with the way to rebuild it, and no traceback.
+  std::ofstream(empty.path() / "plan.json") << R"({"varied_keys": [], "metrics": []})";
+  std::ofstream(empty.path() / "campaign.sqlite") << std::string(4096, 'x');
+  r = test::run_tasksync("sweep-report " + empty.path().string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("not a readable campaign directory"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tasksync sweep --collect " + empty.path().string()), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
 }
 
 TEST(Cli, ReportRejectsADirectoryWithoutRunOutputs) {
