@@ -70,9 +70,7 @@ std::size_t StepBounds::history_capacity(const LinkSpec& link) const {
   // Held at once: the sender's samples from what the receiver's step reads (the longest delay,
   // or delay plus playout through a jitter buffer, whose adaptive delay also remembers a
   // window) up to the sender's lead.
-  double span = link.model.max_delay();
-  if (link.buffer) span += link.buffer->playout_delay + (link.buffer->adaptive ? link.buffer->window : 0.0);
-  const long samples = lead(link.from) + steps_up(span, scenario_.dt) + 4;
+  const long samples = lead(link.from) + steps_up(link.history_span(), scenario_.dt) + 4;
   return static_cast<std::size_t>(std::min(samples, scenario_.steps() + 2));
 }
 

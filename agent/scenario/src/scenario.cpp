@@ -339,9 +339,10 @@ void check_trajectory(const Scenario& s, const ConfigNode& root, const std::map<
     traj["offset"].fail("expected " + std::to_string(m0) + " axes, the agents' task space (" + first.plant.type_name() +
                         " moves in " + std::to_string(m0) + "-D), got " + std::to_string(s.trajectory.dim()));
   }
-  // Workspace: sample Xd every 10 ms over the run.
+  // Workspace: sample Xd every 10 ms over the run, up to kWorkspaceCheckSpan.
+  const double span = std::min(s.duration, kWorkspaceCheckSpan);
   for (size_t i = 0; i < s.agents.size(); ++i) {
-    for (double t = 0.0; t <= s.duration + 1e-12; t += 0.01) {
+    for (double t = 0.0; t <= span + 1e-12; t += 0.01) {
       const VecX xd = s.trajectory.at(t).x;
       if (!reachable(s.agents[i].plant, xd)) {
         std::ostringstream reach;
@@ -439,10 +440,19 @@ void check_ranges(const Scenario& s) {
   positive(s.duration, "duration");
   positive(s.dt, "dt");
   positive(s.wire_max_abs_value, "wire.max_abs_value");
+  // Before steps(), which rounds the quotient to a long.
+  if (!(s.duration / s.dt <= static_cast<double>(kMaxSteps))) {
+    std::ostringstream got;
+    got << "expected at most " << kMaxSteps << " control steps (kMaxSteps), got duration / dt = " << s.duration / s.dt;
+    throw FieldError("duration", got.str());
+  }
   if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
     throw FieldError("duration", "expected a whole number of control steps dt");
   }
-  if (s.substeps < 1) throw FieldError("integrator.substeps", "expected an integer >= 1");
+  if (s.substeps < 1 || s.substeps > kMaxSubsteps) {
+    throw FieldError("integrator.substeps",
+                     "expected an integer in [1, " + std::to_string(kMaxSubsteps) + "] (kMaxSubsteps)");
+  }
   positive(s.sample_period, "output.sample_period");
   if (s.sample_period < s.dt) throw FieldError("output.sample_period", "expected at least dt");
   if (s.ks < 0.0) throw FieldError("sync.Ks", "expected Ks >= 0");
@@ -531,6 +541,13 @@ void add_link(const ConfigNode& entry, const LinkSpec& link, std::set<std::pair<
       "link " + std::to_string(s.agents[link.from].id) + "->" + std::to_string(s.agents[link.to].id);
   if (link.from == link.to) entry.fail(name + " is a self-loop");
   if (!seen.insert({link.from, link.to}).second) entry.fail(name + " is listed twice");
+  if (!(link.history_span() / s.dt <= static_cast<double>(kMaxLinkHistorySteps))) {
+    std::ostringstream got;
+    got << name << ": its longest delay, with the jitter buffer's playout and window, spans "
+        << link.history_span() / s.dt << " control steps, and a link holds at most " << kMaxLinkHistorySteps
+        << " in memory (kMaxLinkHistorySteps)";
+    entry.fail(got.str());
+  }
   // eq. (22): the theorems need dT/dt < 1; eq. (24): d_ji^2 <= 1 - max dT/dt.
   const double rate = link.model.delay.rate_bound();
   if (s.law == SyncLaw::kDelayCompensated && link.d * link.d > 1.0 - rate + 1e-12) {
@@ -663,6 +680,12 @@ std::string to_string(SyncLaw law) {
     case SyncLaw::kDelayCompensated: return "eq25";
   }
   return "?";
+}
+
+double LinkSpec::history_span() const {
+  double span = model.max_delay();
+  if (buffer) span += buffer->playout_delay + (buffer->adaptive ? buffer->window : 0.0);
+  return span;
 }
 
 long Scenario::steps() const { return std::lround(duration / dt); }

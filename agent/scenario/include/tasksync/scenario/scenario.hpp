@@ -22,6 +22,20 @@ namespace tasksync {
 /// The most incoming links an agent takes: the runtime's per-link arrays (AgentNode, the
 /// telemetry) are sized by it, and the loader refuses a graph that needs more.
 inline constexpr int kMaxIncomingLinks = 16;
+/// The most control steps a run may have: 11.6 days at 1 kHz. Step counts, times and the
+/// timeseries' row numbers stay exact far beyond it.
+inline constexpr long kMaxSteps = 1'000'000'000;
+/// The most RK4 steps per control step (integrator.substeps): 1 is the paper's; past this the
+/// control step is no longer the time scale that matters.
+inline constexpr int kMaxSubsteps = 1000;
+/// The most control steps a link's history spans (its longest delay, plus the jitter buffer's
+/// playout and adaptive window): every step of it is held in memory, about 40 bytes a step, so
+/// 40 MB a link; 1000 s at 1 kHz, against the paper's 0.5 s.
+inline constexpr long kMaxLinkHistorySteps = 1'000'000;
+/// The workspace check samples Xd every 10 ms over the run's first this many seconds at most:
+/// enough for any path the checks should judge (a sinusoid's period is seconds), and a long run
+/// costs `check` no more than this one.
+inline constexpr double kWorkspaceCheckSpan = 1000.0;
 
 struct AgentSpec {
   int id = 0;                      ///< user-facing id (the paper's agent number)
@@ -41,6 +55,9 @@ struct LinkSpec {
   std::optional<netem::JitterBufferOptions> buffer;
   double d = 1.0;  ///< d_ji of eq. 24-25
   const netem::DelayModel& delay() const { return model.delay; }
+  /// How far back a receiver's step reads the sender's samples at most [s]: the longest delay,
+  /// plus the jitter buffer's playout and, when adaptive, the window it remembers.
+  double history_span() const;
 };
 
 /// A link entry's keys: its ends (agent ids: `between` both ways, or `from` and `to`) and its
