@@ -40,12 +40,6 @@ const BadInput kBadInputs[] = {
     // Sizes: steps, and the history a link holds (the loader must not allocate it to find out).
     {"paper-sim-sync.yaml", {"duration=1e300"}, "duration", "expected at most 1000000000 control steps (kMaxSteps), got duration / dt = 1e+303"},
     {"paper-sim-sync.yaml", {"dt=1e-12"}, "duration", "expected at most 1000000000 control steps (kMaxSteps)"},
-    // Files that never end are read up to their limit and no further.
-    {"operator-target.yaml", {"operator.script=/dev/zero"}, "operator.script",
-     "expected an operator script: /dev/zero: at least 67174400 bytes, more than the 67108864 an operator script may have"},
-    {"operator-target.yaml", {"operator.trace=/dev/zero"}, "operator.trace", "more than the 67108864 an operator trace may have"},
-    {"paper-sim-delay25.yaml", {"links.0.delay={trace: /dev/zero}"}, "links[0].delay.trace",
-     "expected a delay trace: /dev/zero: at least 67174400 bytes, more than the 67108864 a delay trace may have"},
     {"paper-sim-delay25.yaml", {"dt=1e-7", "duration=10"}, "links[0]",
      "link 1->2: its longest delay, with the jitter buffer's playout and window, spans"},
     {"paper-sim-sync.yaml", {"integrator.order=4"}, "integrator.order", "unknown key (expected one of: substeps)"},

@@ -62,33 +62,18 @@ bool valid_utf8(const std::string& text) {
 
 }  // namespace
 
-std::string read_bounded_file(const std::string& file, std::uintmax_t max_bytes, const std::string& what) {
-  const auto too_large = [&](const std::string& size) {
-    return ConfigError(file + ": " + size + " bytes, more than the " + std::to_string(max_bytes) + " " + what +
-                       " may have");
-  };
-  std::error_code error;
-  // A regular file says its size: refused before it is read.
-  if (std::filesystem::is_regular_file(file, error)) {
-    const std::uintmax_t bytes = std::filesystem::file_size(file, error);
-    if (!error && bytes > max_bytes) throw too_large(std::to_string(bytes));
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in || std::filesystem::is_directory(file, error)) throw ConfigError(file + ": cannot read the file");
-  std::string text;
-  char chunk[1 << 16];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_bytes) throw too_large("at least " + std::to_string(text.size()));
-  }
-  return text;
-}
-
 YAML::Node ConfigNode::load_file(const std::string& file) {
-  const std::string text = read_bounded_file(file, kMaxConfigFileBytes, "a configuration file");
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(file, error);
+  if (!error && bytes > kMaxConfigFileBytes) {
+    throw ConfigError(file + ": " + std::to_string(bytes) + " bytes, more than the " +
+                      std::to_string(kMaxConfigFileBytes) + " a configuration file may have");
+  }
   std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(text);
+    std::ifstream in(file);
+    if (!in || std::filesystem::is_directory(file)) throw ConfigError(file + ": cannot read the file");
+    documents = YAML::LoadAll(in);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);

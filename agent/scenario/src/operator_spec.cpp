@@ -1,8 +1,7 @@
 #include "tasksync/scenario/operator_spec.hpp"
 
-#include "tasksync/scenario/config_node.hpp"
-
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -36,7 +35,8 @@ std::string operator_csv_header(int task_dim) {
 }
 
 std::vector<OperatorTraceRow> read_operator_trace(const std::string& file, int task_dim) {
-  std::istringstream in(read_bounded_file(file, kMaxDataFileBytes, "an operator trace"));
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file + ": cannot read the operator trace");
   std::vector<OperatorTraceRow> rows;
   std::string line;
   std::getline(in, line);  // header
@@ -77,7 +77,8 @@ std::vector<OperatorTraceRow> read_operator_trace(const std::string& file, int t
 }
 
 std::vector<ScriptedFrame> read_operator_script(const std::string& file) {
-  std::istringstream in(read_bounded_file(file, kMaxDataFileBytes, "an operator script"));
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file + ": cannot read the operator script");
   std::vector<ScriptedFrame> frames;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {

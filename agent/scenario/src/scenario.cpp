@@ -363,13 +363,8 @@ void check_trajectory(const Scenario& s, const ConfigNode& root, const std::map<
 /// A trace file of "t, delay" lines [s] (a header line and '#' comments are skipped).
 std::vector<netem::TracePoint> read_trace(const ConfigNode& node, const std::string& scenario_file) {
   const std::filesystem::path path = std::filesystem::path(scenario_file).parent_path() / node.text();
-  std::string text;
-  try {
-    text = read_bounded_file(path.string(), kMaxDataFileBytes, "a delay trace");
-  } catch (const ConfigError& e) {
-    node.fail(std::string("expected a delay trace: ") + e.what());
-  }
-  std::istringstream in(text);
+  std::ifstream in(path);
+  if (!in) node.fail("cannot read the trace file " + path.string());
   std::vector<netem::TracePoint> points;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
@@ -661,7 +656,7 @@ OperatorSpec parse_operator(const ConfigNode& node, const std::map<int, int>& in
     op.trace = (std::filesystem::path(s.file).parent_path() / trace->text()).string();
     try {
       op.trace_rows = read_operator_trace(op.trace, m);
-    } catch (const std::exception& e) {  // its own format errors, and ConfigError of the file's size
+    } catch (const std::runtime_error& e) {
       trace->fail(std::string("expected an operator.csv of this scenario: ") + e.what());
     }
   }
@@ -669,7 +664,7 @@ OperatorSpec parse_operator(const ConfigNode& node, const std::map<int, int>& in
   if (auto script = node.find("script"); script && !node.has("trace")) {
     try {
       op.script = read_operator_script((std::filesystem::path(s.file).parent_path() / script->text()).string());
-    } catch (const std::exception& e) {  // its own format errors, and ConfigError of the file's size
+    } catch (const std::runtime_error& e) {
       script->fail(std::string("expected an operator script: ") + e.what());
     }
   }

@@ -27,15 +27,6 @@ inline constexpr std::uintmax_t kMaxConfigFileBytes = 1 << 20;
 /// them: a few hundred bytes of nested aliases would otherwise expand to gigabytes.
 inline constexpr long kMaxConfigNodes = 200000;
 
-/// The most bytes a data file that a scenario names may have (a delay trace, an operator
-/// script or trace): a 1 kHz delay trace of 50 minutes.
-inline constexpr std::uintmax_t kMaxDataFileBytes = 64 << 20;
-
-/// A file's whole text, read up to `max_bytes` and no further, so that a device or a pipe that
-/// never ends (/dev/zero, `yes |`) costs no more than a file of the limit. `what` names the kind
-/// of file in messages. @throws ConfigError if it cannot be read, is a directory, or has more.
-std::string read_bounded_file(const std::string& file, std::uintmax_t max_bytes, const std::string& what);
-
 /// A YAML node with its location, for messages "FILE: FIELD: expected ...".
 class ConfigNode {
  public:
