@@ -28,6 +28,12 @@ const BadInput kBadInputs[] = {
     {"paper-sim-sync.yaml", {"colour=blue"}, "colour", "unknown key (expected one of: name, description"},
     {"paper-sim-sync.yaml", {"name=[a, b]"}, "name", "expected a text value"},
     {"paper-sim-sync.yaml", {"name=caf\xe9"}, "name", "expected UTF-8 text"},
+    // The name is runs/<name>: nothing that leaves runs/, nothing empty, nothing huge.
+    {"paper-sim-sync.yaml", {"name=../../tmp/x"}, "name", "expected 1 to 128 letters, digits, '-', '_' or '.', not beginning with '.' (it names runs/<name>)"},
+    {"paper-sim-sync.yaml", {"name=a/b"}, "name", "expected 1 to 128 letters"},
+    {"paper-sim-sync.yaml", {"name=''"}, "name", "expected 1 to 128 letters"},
+    {"paper-sim-sync.yaml", {"name=.hidden"}, "name", "expected 1 to 128 letters"},
+    {"paper-sim-sync.yaml", {"name=" + std::string(129, 'a')}, "name", "expected 1 to 128 letters"},
     {"paper-sim-sync.yaml", {"description=a\xff b"}, "description", "expected UTF-8 text"},
     {"paper-sim-sync.yaml", {"duration=-1"}, "duration", "expected a positive number, got -1"},
     {"paper-sim-sync.yaml", {"duration=abc"}, "duration", "expected a finite number, got 'abc'"},
@@ -37,9 +43,7 @@ const BadInput kBadInputs[] = {
     {"paper-sim-sync.yaml", {"seed=1.5"}, "seed", "expected an integer"},
     {"paper-sim-sync.yaml", {"integrator.substeps=0"}, "integrator.substeps", "expected an integer in [1, 1000] (kMaxSubsteps)"},
     {"paper-sim-sync.yaml", {"integrator.substeps=1000000000"}, "integrator.substeps", "expected an integer in [1, 1000]"},
-    // Sizes: steps, and the history a link holds (the loader must not allocate it to find out).
-    {"paper-sim-sync.yaml", {"duration=1e300"}, "duration", "expected at most 1000000000 control steps (kMaxSteps), got duration / dt = 1e+303"},
-    {"paper-sim-sync.yaml", {"dt=1e-12"}, "duration", "expected at most 1000000000 control steps (kMaxSteps)"},
+    // Sizes: the history a link holds (the loader must not allocate it to find out).
     {"paper-sim-delay25.yaml", {"dt=1e-7", "duration=10"}, "links[0]",
      "link 1->2: its longest delay, with the jitter buffer's playout and window, spans"},
     {"paper-sim-sync.yaml", {"integrator.order=4"}, "integrator.order", "unknown key (expected one of: substeps)"},

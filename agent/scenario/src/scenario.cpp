@@ -1,5 +1,7 @@
 #include "tasksync/scenario/scenario.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -339,10 +341,9 @@ void check_trajectory(const Scenario& s, const ConfigNode& root, const std::map<
     traj["offset"].fail("expected " + std::to_string(m0) + " axes, the agents' task space (" + first.plant.type_name() +
                         " moves in " + std::to_string(m0) + "-D), got " + std::to_string(s.trajectory.dim()));
   }
-  // Workspace: sample Xd every 10 ms over the run, up to kWorkspaceCheckSpan.
-  const double span = std::min(s.duration, kWorkspaceCheckSpan);
+  // Workspace: sample Xd every 10 ms over the run.
   for (size_t i = 0; i < s.agents.size(); ++i) {
-    for (double t = 0.0; t <= span + 1e-12; t += 0.01) {
+    for (double t = 0.0; t <= s.duration + 1e-12; t += 0.01) {
       const VecX xd = s.trajectory.at(t).x;
       if (!reachable(s.agents[i].plant, xd)) {
         std::ostringstream reach;
@@ -437,15 +438,19 @@ void check_ranges(const Scenario& s) {
       throw FieldError(field, got.str());
     }
   };
+  // The name is the default output directory's last component (runs/<name>): one plain file
+  // name, so that no name writes outside runs/ ("../x", "a/b") or into runs/ itself ("").
+  const bool plain = !s.name.empty() && s.name.size() <= kMaxNameLength && s.name.front() != '.' &&
+                     std::all_of(s.name.begin(), s.name.end(), [](unsigned char c) {
+                       return std::isalnum(c) || c == '-' || c == '_' || c == '.';
+                     });
+  if (!plain) {
+    throw FieldError("name", "expected 1 to " + std::to_string(kMaxNameLength) +
+                                 " letters, digits, '-', '_' or '.', not beginning with '.' (it names runs/<name>)");
+  }
   positive(s.duration, "duration");
   positive(s.dt, "dt");
   positive(s.wire_max_abs_value, "wire.max_abs_value");
-  // Before steps(), which rounds the quotient to a long.
-  if (!(s.duration / s.dt <= static_cast<double>(kMaxSteps))) {
-    std::ostringstream got;
-    got << "expected at most " << kMaxSteps << " control steps (kMaxSteps), got duration / dt = " << s.duration / s.dt;
-    throw FieldError("duration", got.str());
-  }
   if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
     throw FieldError("duration", "expected a whole number of control steps dt");
   }

@@ -22,9 +22,8 @@ namespace tasksync {
 /// The most incoming links an agent takes: the runtime's per-link arrays (AgentNode, the
 /// telemetry) are sized by it, and the loader refuses a graph that needs more.
 inline constexpr int kMaxIncomingLinks = 16;
-/// The most control steps a run may have: 11.6 days at 1 kHz. Step counts, times and the
-/// timeseries' row numbers stay exact far beyond it.
-inline constexpr long kMaxSteps = 1'000'000'000;
+/// The longest scenario `name`: it names the default output directory, runs/<name>.
+inline constexpr std::size_t kMaxNameLength = 128;
 /// The most RK4 steps per control step (integrator.substeps): 1 is the paper's; past this the
 /// control step is no longer the time scale that matters.
 inline constexpr int kMaxSubsteps = 1000;
@@ -32,10 +31,6 @@ inline constexpr int kMaxSubsteps = 1000;
 /// playout and adaptive window): every step of it is held in memory, about 40 bytes a step, so
 /// 40 MB a link; 1000 s at 1 kHz, against the paper's 0.5 s.
 inline constexpr long kMaxLinkHistorySteps = 1'000'000;
-/// The workspace check samples Xd every 10 ms over the run's first this many seconds at most:
-/// enough for any path the checks should judge (a sinusoid's period is seconds), and a long run
-/// costs `check` no more than this one.
-inline constexpr double kWorkspaceCheckSpan = 1000.0;
 
 struct AgentSpec {
   int id = 0;                      ///< user-facing id (the paper's agent number)
