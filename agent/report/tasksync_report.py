@@ -103,12 +103,15 @@ def joints_figures(run, written):
         for k, q in enumerate(run.series(agent_id, "q")):
             ax.plot(a["t"], q, lw=1, label=f"$q_{{{agent_id}{k + 1}}}$")
         subtask = info.get("subtask", {})
-        if subtask.get("type") == "joint_centering":
-            for joint, target in zip(subtask["joints"], subtask["targets"]):
-                ax.axhline(target, color="k", ls="--", lw=1, label=f"target $q_{{{agent_id}{joint}}}$ = {target} rad")
+        terms = subtask if isinstance(subtask, list) else [subtask]  # several terms are a list
+        for term in terms:
+            if term.get("type") == "joint_centering":
+                for joint, target in zip(term["joints"], term["targets"]):
+                    ax.axhline(target, color="k", ls="--", lw=1, label=f"target $q_{{{agent_id}{joint}}}$ = {target} rad")
+        types = " + ".join(term.get("type", "none") for term in terms)
         ax.set_xlabel("t [s]")
         ax.set_ylabel("joint angle [rad]")
-        ax.set_title(f"Joint angles of agent {agent_id} (sub-task: {subtask.get('type', 'none')})\n{run.label}")
+        ax.set_title(f"Joint angles of agent {agent_id} (sub-task: {types})\n{run.label}")
         ax.legend(fontsize=8)
         save(fig, run.dir, f"joints_agent{agent_id}", written)
 

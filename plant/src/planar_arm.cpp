@@ -131,6 +131,10 @@ JointLimits ArmModel::joint_limits() const {
   return {VecQ::Constant(dof(), -inf), VecQ::Constant(dof(), inf)};
 }
 
+void ArmModel::chain_points(const VecQ&, const VecQ&, std::vector<ChainPoint>&) const {
+  throw std::logic_error("this arm model gives no chain points (obstacle avoidance needs a planar or URDF arm)");
+}
+
 PlanarArmModel::PlanarArmModel(std::vector<PlanarLink> links, double gravity)
     : links_(std::move(links)), gravity_(gravity) {
   if (links_.empty() || links_.size() > static_cast<size_t>(kMaxDof)) {
@@ -169,6 +173,26 @@ MatXQ PlanarArmModel::jacobian_derivative(const VecQ& q, const VecQ& qdot) const
   MatXQ jd(2, dof());
   for (int c = 0; c < dof(); ++c) jd.col(c) = -kd[c];  // d/dt perp(K_c) = perp(perp(Kd_c))
   return jd;
+}
+
+// Joint k's origin o_k = sum_{a<k} l_a e_a (o_n the tip); column c < k of its Jacobian is
+// perp(o_k - o_c), and that column's rate -sum_{c<=a<k} l_a phi'_a e_a; columns c >= k are 0.
+void PlanarArmModel::chain_points(const VecQ& q, const VecQ& qdot, std::vector<ChainPoint>& points) const {
+  assert(q.size() == dof() && qdot.size() == dof());
+  const int n = dof();
+  const Vec2Array e = link_directions(q);
+  const VecQ phi_dot = link_rates(qdot);
+  points.assign(n + 1, ChainPoint{VecX::Zero(2), MatXQ::Zero(2, n), MatXQ::Zero(2, n)});
+  for (int k = 1; k <= n; ++k) {
+    Vec2 to_point = Vec2::Zero(), rate = Vec2::Zero();  // o_k - o_c and its column's rate, c = k-1 down to 0
+    for (int c = k - 1; c >= 0; --c) {
+      to_point += links_[c].length * e[c];
+      rate -= links_[c].length * phi_dot[c] * e[c];
+      points[k].j.col(c) = perp(to_point);
+      points[k].j_dot.col(c) = rate;
+    }
+    points[k].x = to_point;
+  }
 }
 
 // Cauchy-Binet: det(J J^T) = sum_{i<j} mu_ij^2 with mu_ij = det[J_i J_j] = K_i x K_j, where

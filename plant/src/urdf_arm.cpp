@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
 #include <random>
 #include <cassert>
@@ -21,6 +22,7 @@ using Vec3Array = std::array<Vector3d, kMaxDof>;
 struct AxisKinematics {
   Vec3Array axis, axis_rate;  ///< z_i, dz_i/dt = omega_i x z_i
   Vec3Array column, column_rate;
+  Vec3Array origin;  ///< o_i, body i's frame origin
   Vector3d tip, tip_velocity;
 };
 
@@ -31,6 +33,7 @@ void axis_kinematics(const SerialChain& chain, const VecQ& q, const VecQ* qdot, 
   ChainPoses poses;
   chain_poses(chain, q, poses);
   k.tip = poses.tip;
+  k.origin = poses.origin;
   for (int i = 0; i < n; ++i) {
     k.axis[i] = poses.rotation[i] * chain.bodies[i].axis;
     k.column[i] = revolute(chain, i) ? Vector3d(k.axis[i].cross(poses.tip - poses.origin[i])) : k.axis[i];
@@ -114,6 +117,35 @@ void UrdfArmModel::task_kinematics(const VecQ& q, const VecQ& qdot, VecX& x, Mat
   axis_kinematics(chain(), q, &qdot, k);
   x = k.tip.head(task_dim());
   task_jacobians(k, dof(), task_dim(), j, j_dot);
+}
+
+void UrdfArmModel::chain_points(const VecQ& q, const VecQ& qdot, std::vector<ChainPoint>& points) const {
+  assert(q.size() == dof() && qdot.size() == dof());
+  const int n = dof(), m = task_dim();
+  AxisKinematics k;
+  axis_kinematics(chain(), q, &qdot, k);
+  // Points base to tip: o_0 .. o_{n-1}, then the tip; point k moves with joints c <= k (c < n).
+  std::array<Vector3d, kMaxDof + 1> x, v;
+  std::array<Vec3Array, kMaxDof + 1> column;
+  for (int p = 0; p <= n; ++p) {
+    x[p] = p < n ? k.origin[p] : k.tip;
+    v[p].setZero();
+    for (int c = 0; c <= std::min(p, n - 1); ++c) {
+      column[p][c] = revolute(chain(), c) ? Vector3d(k.axis[c].cross(x[p] - k.origin[c])) : k.axis[c];
+      v[p] += column[p][c] * qdot[c];
+    }
+  }
+  points.assign(n + 1, ChainPoint{VecX::Zero(m), MatXQ::Zero(m, n), MatXQ::Zero(m, n)});
+  for (int p = 0; p <= n; ++p) {
+    points[p].x = x[p].head(m);
+    for (int c = 0; c <= std::min(p, n - 1); ++c) {
+      const Vector3d rate = revolute(chain(), c)
+                                ? Vector3d(k.axis_rate[c].cross(x[p] - k.origin[c]) + k.axis[c].cross(v[p] - v[c]))
+                                : k.axis_rate[c];
+      points[p].j.col(c) = column[p][c].head(m);
+      points[p].j_dot.col(c) = rate.head(m);
+    }
+  }
 }
 
 double UrdfArmModel::manipulability(const VecQ& q, const VecQ& qdot, VecQ& gradient,

@@ -10,6 +10,7 @@
 
 #include "arms.hpp"
 #include "eigen_compare.hpp"
+#include "subtasks.hpp"
 #include "tasksync/plant/arm_plant.hpp"
 #include "tasksync/plant/kdl_reference.hpp"
 
@@ -22,19 +23,19 @@ const SinusoidTrajectory kPaperPath{Eigen::Vector2d(1.2, 1.0),
                                     Eigen::Vector2d(0.5, 0.3), Eigen::Vector2d(1.0, 1.0),
                                     Eigen::Vector2d(0.0, M_PI / 2)};
 
-ControllerGains paper_gains(int n, int p, Subtask subtask = {}) {
+ControllerGains paper_gains(int n, int p, std::vector<Subtask> subtasks = {}) {
   return {VecQ::Constant(n, 5.0), VecX::Constant(2, 10.0), VecX::Constant(2, 2.0),
-          VecP::Constant(p, 0.01), std::move(subtask)};
+          VecP::Constant(p, 0.01), std::move(subtasks)};
 }
 
 struct ArmUnderControl {
   PlanarArmModel arm;
   PlanarArmRegressor regressor;
   TaskSpaceController controller;
-  ArmUnderControl(PlanarArmModel model, Subtask subtask)
+  ArmUnderControl(PlanarArmModel model, std::vector<Subtask> subtasks)
       : arm(std::move(model)),
         regressor(arm.dof(), arm.gravity()),
-        controller(arm, regressor, paper_gains(arm.dof(), regressor.parameter_count(), std::move(subtask))) {}
+        controller(arm, regressor, paper_gains(arm.dof(), regressor.parameter_count(), std::move(subtasks))) {}
   ControllerState output(const VecQ& q, const VecQ& qdot, double t) const {
     ControllerState s = controller.make_state(PlanarArmRegressor::true_parameters(arm));
     EXPECT_EQ(controller.compute_output({q, qdot}, kPaperPath.at(t), s), StepStatus::kOk);
@@ -42,8 +43,8 @@ struct ArmUnderControl {
   }
 };
 
-Subtask centering() { return {Subtask::Kind::kJointCentering, 20.0, {0}, {1.0}}; }
-Subtask manipulability() { return {Subtask::Kind::kManipulability, 1.0, {}, {}}; }
+std::vector<Subtask> centering() { return {test::centring_term(20.0, {0}, {1.0})}; }
+std::vector<Subtask> manipulability() { return {test::manipulability_term(1.0)}; }
 
 class ControllerIdentities : public ::testing::TestWithParam<int> {
  protected:

@@ -69,7 +69,64 @@ const BadInput kBadInputs[] = {
     {"paper-sim-sync.yaml", {"agents.0.plant.device={torque_limit: 0}"}, "agents[0].plant.device.torque_limit",
      "expected torque limits > 0"},
     {"paper-sim-sync.yaml", {"agents.0.subtask={type: wobble, gain: 1}"}, "agents[0].subtask.type",
-     "expected none, joint_centering or manipulability"},
+     "expected none, joint_centering, manipulability, joint_limits or obstacle_avoidance"},
+    {"paper-sim-sync.yaml", {"agents.0.subtask=[{type: none}, 1]"}, "agents[0].subtask[1]", "expected a sub-task"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask=[{type: none}, {type: none}, {type: none}, {type: none}, {type: none}, {type: none},"
+      " {type: none}, {type: none}, {type: none}]"},
+     "agents[0].subtask", "expected at most 8 sub-tasks (kMaxSubtasks), got 9"},
+    {"paper-sim-sync.yaml", {"agents.0.subtask=[{type: manipulability, gain: 0}]"}, "agents[0].subtask[0].gain",
+     "expected a positive number"},
+    {"paper-sim-sync.yaml", {"agents.0.subtask=[{type: joint_limits, gain: 1, upper: [1, 1, 1]}]"},
+     "agents[0].subtask[0]", "missing required key 'lower'"},
+    {"paper-sim-sync.yaml", {"agents.0.subtask=[{type: joint_limits, gain: 1, lower: [0, 0], upper: [1, 1, 1]}]"},
+     "agents[0].subtask[0].lower", "expected 3 numbers"},
+    {"paper-sim-sync.yaml", {"agents.0.subtask=[{type: joint_limits, gain: 1, lower: [0, 0, 0], upper: [1, 0, 1]}]"},
+     "agents[0].subtask[0].upper[1]", "expected upper > lower for joint 2"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.1, influence: 0.5, obstacles: []}"},
+     "agents[0].subtask.obstacles", "expected at least one obstacle"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0, influence: 0.5,"
+      " obstacles: [{shape: sphere, centre: [1, 1], radius: 0.1}]}"},
+     "agents[0].subtask.clearance", "expected a clearance > 0"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.2, influence: 0.2,"
+      " obstacles: [{shape: sphere, centre: [1, 1], radius: 0.1}]}"},
+     "agents[0].subtask.influence", "expected an influence distance > the clearance"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.1, influence: 0.5, link_points: 17,"
+      " obstacles: [{shape: sphere, centre: [1, 1], radius: 0.1}]}"},
+     "agents[0].subtask.link_points", "expected 0 to 16 points"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.1, influence: 0.5,"
+      " obstacles: [{shape: sphere, centre: [1, 1, 0], radius: 0.1}]}"},
+     "agents[0].subtask.obstacles[0].centre", "expected 2 numbers, the task frame's axes"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.1, influence: 0.5,"
+      " obstacles: [{shape: sphere, centre: [1, 1], radius: -1}]}"},
+     "agents[0].subtask.obstacles[0].radius", "expected a radius > 0"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.1, influence: 0.5,"
+      " obstacles: [{shape: plane, point: [1, 1], normal: [0, 0]}]}"},
+     "agents[0].subtask.obstacles[0].normal", "expected a non-zero normal"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.1, influence: 0.5,"
+      " obstacles: [{shape: plane, point: [1, 1], normal: [0, 1], radius: 1}]}"},
+     "agents[0].subtask.obstacles[0].radius", "only for a sphere"},
+    {"paper-sim-sync.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.1, influence: 0.5,"
+      " obstacles: [{shape: cube, point: [1, 1]}]}"},
+     "agents[0].subtask.obstacles[0].shape", "expected sphere or plane"},
+    {"paper-sim-sync.yaml", {"agents.1.subtask={type: joint_limits, gain: 1, lower: [0, 0], upper: [1, 1]}"},
+     "agents[1].subtask", "a sub-task needs a redundant arm"},
+    {"urdf-fleet-delay25.yaml",
+     {"agents.0.subtask={type: joint_limits, gain: 1, lower: [0, 0, 0, 0, 0, 0], upper: [1, 1, 1, 1, 1, 1]}"},
+     "agents[0].subtask.lower", "only for a planar arm: a urdf"},
+    {"urdf-fleet-delay25.yaml",
+     {"agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.1, influence: 0.5,"
+      " obstacles: [{shape: sphere, centre: [1, 1], radius: 0.1}]}"},
+     "agents[0].subtask.obstacles[0].centre", "expected 3 numbers, the task frame's axes"},
     {"paper-sim-sync.yaml", {"agents.0.subtask={type: joint_centering, gain: 2.0, joints: [9], targets: [0.2]}"},
      "agents[0].subtask.joints[0]", "expected a joint number from 1 to 3"},
     // A link's impairments: every range rule of netem's LinkModel, at its own field.
@@ -187,6 +244,26 @@ TEST(BadInput, EveryMessageNamesTheFileAndTheField) {
       EXPECT_NE(message.find(bad.expected), std::string::npos)
           << bad.scenario << set << ": '" << bad.expected << "' not in: " << message;
     }
+  }
+}
+
+// The obstacle count is bounded before the obstacles are read (hostile input): kMaxObstacles (64)
+// is accepted, one more refused naming the limit.
+TEST(BadInput, ObstacleCountIsBounded) {
+  const std::string file = test::scenario_path("paper-sim-sync.yaml");
+  const auto with = [](int count) {
+    std::string obstacles;
+    for (int i = 0; i < count; ++i) obstacles += std::string(i ? ", " : "") + "{shape: sphere, centre: [5, 5], radius: 0.1}";
+    return "agents.0.subtask={type: obstacle_avoidance, gain: 1, clearance: 0.1, influence: 0.5, obstacles: [" +
+           obstacles + "]}";
+  };
+  EXPECT_EQ(load_scenario(file, {with(64)}).agents[0].gains.subtasks[0].obstacles.size(), 64u);
+  try {
+    load_scenario(file, {with(65)});
+    ADD_FAILURE() << "65 obstacles accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(file + ": agents[0].subtask.obstacles: expected at most 64 obstacles "
+                                          "(kMaxObstacles), got 65", 0), 0u) << e.what();
   }
 }
 

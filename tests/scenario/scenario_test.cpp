@@ -47,13 +47,17 @@ TEST(Scenario, ShippedPaperScenariosLoad) {
 
 TEST(Scenario, ExtendsMergesAgentsById) {
   const Scenario s = load_scenario(scenario_path("paper-sim-nosubtask.yaml"));
-  EXPECT_EQ(s.agents[0].gains.subtask.kind, Subtask::Kind::kNone);
-  EXPECT_EQ(s.agents[3].gains.subtask.kind, Subtask::Kind::kNone);
+  ASSERT_EQ(s.agents[0].gains.subtasks.size(), 1u);  // {type: none}: one term that adds nothing
+  EXPECT_EQ(s.agents[0].gains.subtasks[0].kind, Subtask::Kind::kNone);
+  ASSERT_EQ(s.agents[3].gains.subtasks.size(), 1u);
+  EXPECT_EQ(s.agents[3].gains.subtasks[0].kind, Subtask::Kind::kNone);
   EXPECT_DOUBLE_EQ(s.agents[0].q0[1], 1.2);  // the rest of agent 1 comes from the base
   const Scenario base = load_scenario(scenario_path("paper-sim-sync.yaml"));
-  EXPECT_EQ(base.agents[0].gains.subtask.kind, Subtask::Kind::kJointCentering);
-  EXPECT_EQ(base.agents[0].gains.subtask.joints, std::vector<int>{0});  // 1-based in YAML
-  EXPECT_EQ(base.agents[3].gains.subtask.kind, Subtask::Kind::kManipulability);
+  ASSERT_EQ(base.agents[0].gains.subtasks.size(), 1u);  // the map form: one term
+  EXPECT_EQ(base.agents[0].gains.subtasks[0].kind, Subtask::Kind::kJointCentering);
+  EXPECT_EQ(base.agents[0].gains.subtasks[0].joints, std::vector<int>{0});  // 1-based in YAML
+  ASSERT_EQ(base.agents[3].gains.subtasks.size(), 1u);
+  EXPECT_EQ(base.agents[3].gains.subtasks[0].kind, Subtask::Kind::kManipulability);
 }
 
 TEST(Scenario, DelayScenarioCarriesThePapersDelays) {
@@ -77,7 +81,7 @@ TEST(Scenario, OverridesApplyBeforeValidation) {
 TEST(Scenario, NullMeansAbsentAndAgentKeysWinOverShared) {
   const Scenario s = load_scenario(scenario_path("paper-sim-sync.yaml"),
                                    {"agents.0.subtask=~", "agents.1.controller={theta_hat0: [1, 2, 3, 4, 5]}"});
-  EXPECT_EQ(s.agents[0].gains.subtask.kind, Subtask::Kind::kNone);
+  EXPECT_TRUE(s.agents[0].gains.subtasks.empty());
   EXPECT_DOUBLE_EQ(s.agents[1].theta_hat0[4], 5.0);  // its own list, though the shared scale is set
 }
 
@@ -269,7 +273,8 @@ void expect_same_arm(const AgentSpec& a, const AgentSpec& b) {
   }
   EXPECT_EQ(a.q0, b.q0);
   EXPECT_EQ(a.theta_hat0, b.theta_hat0);
-  EXPECT_EQ(a.gains.subtask.kind, b.gains.subtask.kind);
+  ASSERT_EQ(a.gains.subtasks.size(), b.gains.subtasks.size());
+  for (size_t k = 0; k < a.gains.subtasks.size(); ++k) EXPECT_EQ(a.gains.subtasks[k].kind, b.gains.subtasks[k].kind);
 }
 
 TEST(Fleet, UnperturbedMembersCycleThroughTheTemplates) {

@@ -80,7 +80,7 @@ StepStatus TaskSpaceController::compute_output(const ArmState& arm, const Trajec
   const auto project = [&](const VecQ& z) -> VecQ { return z - j_pinv * (j * z); };
 
   VecQ psi_dot(n);
-  evaluate_subtask(gains_.subtask, model_, q, qdot, state.psi, psi_dot);
+  evaluate_subtasks(gains_.subtasks, model_, q, qdot, state.psi, psi_dot);
 
   // eq. (20): v, a = dv/dt exactly, s = qdot - v.
   state.v = j_pinv * e + project(state.psi);

@@ -16,7 +16,7 @@ nlohmann::json number_or_null(double value) {
 nlohmann::json rms_or_null(double sq_sum, long count) {
   return count > 0 ? nlohmann::json(std::sqrt(sq_sum / count)) : nlohmann::json(nullptr);
 }
-/// The sub-task as configured (joints 1-based, as in the scenario file), for figures.
+/// One sub-task term as configured (joints 1-based, as in the scenario file), for figures.
 nlohmann::json subtask_json(const Subtask& s) {
   switch (s.kind) {
     case Subtask::Kind::kNone: return {{"type", "none"}};
@@ -26,8 +26,31 @@ nlohmann::json subtask_json(const Subtask& s) {
       for (int j : s.joints) joints.push_back(j + 1);
       return {{"type", "joint_centering"}, {"gain", s.gain}, {"joints", joints}, {"targets", s.targets}};
     }
+    case Subtask::Kind::kJointLimits:
+      return {{"type", "joint_limits"}, {"gain", s.gain}, {"lower", s.lower}, {"upper", s.upper}};
+    case Subtask::Kind::kObstacleAvoidance: {
+      nlohmann::json obstacles = nlohmann::json::array();
+      for (const Obstacle& o : s.obstacles) {
+        const auto list = [](const VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+        obstacles.push_back(o.shape == Obstacle::Shape::kSphere
+                                ? nlohmann::json{{"shape", "sphere"}, {"centre", list(o.centre)}, {"radius", o.radius}}
+                                : nlohmann::json{{"shape", "plane"}, {"point", list(o.point)}, {"normal", list(o.normal)}});
+      }
+      return {{"type", "obstacle_avoidance"}, {"gain", s.gain}, {"clearance", s.clearance},
+              {"influence", s.influence}, {"link_points", s.link_points}, {"obstacles", obstacles}};
+    }
   }
   return nullptr;
+}
+
+/// The sub-task list in the scenario's form: no term as {"type": "none"}, one term as its object,
+/// several as a list of them.
+nlohmann::json subtasks_json(const std::vector<Subtask>& subtasks) {
+  if (subtasks.empty()) return subtask_json(Subtask{});
+  if (subtasks.size() == 1) return subtask_json(subtasks.front());
+  nlohmann::json list = nlohmann::json::array();
+  for (const Subtask& s : subtasks) list.push_back(subtask_json(s));
+  return list;
 }
 
 /// T(t) = offset + sum a sin(omega t + phase), as configured.
@@ -139,7 +162,7 @@ nlohmann::json RunMetrics::summary() const {
         {"q_final", std::vector<double>(a.q_final.data(), a.q_final.data() + a.q_final.size())},
         {"det_JJt_initial", a.det_initial},
         {"det_JJt_final", a.det_final},
-        {"subtask", subtask_json(scenario_.agents[i].gains.subtask)},
+        {"subtask", subtasks_json(scenario_.agents[i].gains.subtasks)},
         {"missing_steps", a.missing_steps},
     };
   }

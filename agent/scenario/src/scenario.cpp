@@ -60,29 +60,112 @@ ConfigNode required_controller_key(const ConfigNode& agent, const ControllerBloc
   agent.fail(std::string("missing controller key '") + key + "' (here or in controller)");
 }
 
-Subtask parse_subtask(const ConfigNode& node, int n) {
-  node.expect_keys({"type", "gain", "joints", "targets"});
-  Subtask subtask;
-  const std::string type = node["type"].text();
-  if (type == "none") return subtask;
-  subtask.gain = node["gain"].positive_number();
-  if (type == "manipulability") {
-    subtask.kind = Subtask::Kind::kManipulability;
-  } else if (type == "joint_centering") {
-    subtask.kind = Subtask::Kind::kJointCentering;
-    const ConfigNode joints = node["joints"];
-    for (const ConfigNode& j : joints.items()) {
-      const int joint = j.integer();
-      if (joint < 1 || joint > n) j.fail("expected a joint number from 1 to " + std::to_string(n));
-      subtask.joints.push_back(joint - 1);
+/// Most points obstacle avoidance adds between two neighbouring chain points (hostile input).
+constexpr int kMaxLinkPoints = 16;
+
+/// joint_limits: a planar arm's range from the scenario (only what the sub-task keeps away from:
+/// its joints have no stop), any other arm's from its model (a URDF's <limit>s).
+void parse_joint_limits(const ConfigNode& node, const PlantSpec& plant, const ArmModel& model, Subtask& s) {
+  const int n = model.dof();
+  if (plant.type != PlantSpec::Type::kPlanarArm) {
+    for (const char* key : {"lower", "upper"}) {
+      if (node.has(key)) node[key].fail("only for a planar arm: a " + plant.type_name() + "'s range is its own joint limits");
     }
-    const std::vector<double> targets =
-        node["targets"].numbers(static_cast<int>(subtask.joints.size()), "one per listed joint");
-    subtask.targets = targets;
-  } else {
-    node["type"].fail("expected none, joint_centering or manipulability, got '" + type + "'");
+    const JointLimits limits = model.joint_limits();
+    s.lower.assign(limits.lower.data(), limits.lower.data() + n);
+    s.upper.assign(limits.upper.data(), limits.upper.data() + n);
+    bool bounded = false;
+    for (int i = 0; i < n; ++i) bounded = bounded || std::isfinite(s.upper[i] - s.lower[i]);
+    if (!bounded) node["type"].fail("joint_limits needs a joint with a finite range; every joint of the " + plant.type_name() + " is unbounded");
+    return;
   }
-  return subtask;
+  s.lower = node["lower"].numbers(n, "one per joint [rad]");
+  s.upper = node["upper"].numbers(n, "one per joint [rad]");
+  for (int i = 0; i < n; ++i) {
+    if (!(s.lower[i] < s.upper[i])) {
+      node["upper"].items()[i].fail("expected upper > lower for joint " + std::to_string(i + 1) + ", got " +
+                                    std::to_string(s.lower[i]) + " .. " + std::to_string(s.upper[i]));
+    }
+  }
+}
+
+/// obstacle_avoidance: 0 < clearance < influence, link points, and obstacles sized to the task frame.
+void check_obstacle_avoidance(const ConfigNode& node, int task_dim, Subtask& s) {
+  if (!(s.clearance > 0.0)) node["clearance"].fail("expected a clearance > 0 [m]");
+  if (!(s.influence > s.clearance)) {
+    node["influence"].fail("expected an influence distance > the clearance (" + std::to_string(s.clearance) + " m)");
+  }
+  if (s.link_points < 0 || s.link_points > kMaxLinkPoints) {
+    node["link_points"].fail("expected 0 to " + std::to_string(kMaxLinkPoints) + " points between neighbouring joints");
+  }
+  if (s.obstacles.empty()) node["obstacles"].fail("expected at least one obstacle");
+  const std::string axes = std::to_string(task_dim);
+  for (size_t i = 0; i < s.obstacles.size(); ++i) {
+    const ConfigNode item = node["obstacles"].items()[i];
+    Obstacle& o = s.obstacles[i];
+    const bool sphere = o.shape == Obstacle::Shape::kSphere;
+    const std::vector<const char*> other = sphere ? std::vector<const char*>{"point", "normal"}
+                                                  : std::vector<const char*>{"centre", "radius"};
+    for (const char* key : other) {
+      if (item.has(key)) item[key].fail(std::string("only for a ") + (sphere ? "plane" : "sphere"));
+    }
+    const std::vector<std::pair<const char*, const VecX*>> coordinates =
+        sphere ? std::vector<std::pair<const char*, const VecX*>>{{"centre", &o.centre}}
+               : std::vector<std::pair<const char*, const VecX*>>{{"point", &o.point}, {"normal", &o.normal}};
+    for (const auto& [key, v] : coordinates) {
+      if (v->size() != task_dim) item[key].fail("expected " + axes + " numbers, the task frame's axes");
+    }
+    if (sphere && !(o.radius > 0.0)) item["radius"].fail("expected a radius > 0 [m]");
+    if (!sphere) {
+      if (!(o.normal.norm() > 0.0)) item["normal"].fail("expected a non-zero normal");
+      o.normal.normalize();
+    }
+  }
+}
+
+/// `subtask`: one term (a map, the form of the first scenarios) or a list of at most kMaxSubtasks.
+/// A term ignores the keys of other types, as the map form always has: an `extends` that changes
+/// a term's type keeps the base's keys (agents merge key by key).
+std::vector<Subtask> parse_subtasks(const ConfigNode& node, const PlantSpec& plant, const ArmModel& model) {
+  const int n = model.dof();
+  const std::vector<ConfigNode> entries = node.is_sequence() ? node.items() : std::vector<ConfigNode>{node};
+  if (entries.size() > static_cast<size_t>(kMaxSubtasks)) {
+    node.fail("expected at most " + std::to_string(kMaxSubtasks) + " sub-tasks (kMaxSubtasks), got " +
+              std::to_string(entries.size()));
+  }
+  std::vector<Subtask> subtasks;
+  for (const ConfigNode& entry : entries) {
+    if (!entry.is_map()) entry.fail("expected a sub-task: a map with a type");
+    if (auto obstacles = entry.find("obstacles"); obstacles && obstacles->is_sequence() &&
+                                                  obstacles->items().size() > static_cast<size_t>(kMaxObstacles)) {
+      obstacles->fail("expected at most " + std::to_string(kMaxObstacles) + " obstacles (kMaxObstacles), got " +
+                      std::to_string(obstacles->items().size()));
+    }
+    Subtask s = read_block<Subtask>(entry);
+    if (s.kind != Subtask::Kind::kNone) s.gain = entry["gain"].positive_number();
+    switch (s.kind) {
+      case Subtask::Kind::kJointCentering: {
+        const std::vector<ConfigNode> joints = entry["joints"].items();
+        for (size_t k = 0; k < joints.size(); ++k) {
+          if (s.joints[k] < 1 || s.joints[k] > n) joints[k].fail("expected a joint number from 1 to " + std::to_string(n));
+          --s.joints[k];  // 0-based from here on
+        }
+        s.targets = entry["targets"].numbers(static_cast<int>(s.joints.size()), "one per listed joint");
+        break;
+      }
+      case Subtask::Kind::kJointLimits:
+        parse_joint_limits(entry, plant, model, s);
+        break;
+      case Subtask::Kind::kObstacleAvoidance:
+        check_obstacle_avoidance(entry, model.task_dim(), s);
+        break;
+      case Subtask::Kind::kNone:
+      case Subtask::Kind::kManipulability:
+        break;
+    }
+    subtasks.push_back(std::move(s));
+  }
+  return subtasks;
 }
 
 /// A per-joint value: one number for every joint, or a list of exactly n; each >= 0.
@@ -298,9 +381,11 @@ AgentSpec parse_agent(const ConfigNode& node, const std::optional<ConfigNode>& s
   check_hold_margin(required_controller_key(node, blocks, "Kt"), *model, agent, dt);
   agent.theta_hat0 = parse_theta_hat0(node, blocks, true_parameters(agent.plant), regressor->parameter_count());
 
-  agent.gains.subtask = node.has("subtask") ? parse_subtask(node["subtask"], n) : Subtask{};
-  if (agent.gains.subtask.kind != Subtask::Kind::kNone && n == task_dim) {
-    node["subtask"].fail("a sub-task needs a redundant arm (more joints than task dimensions)");
+  if (node.has("subtask")) agent.gains.subtasks = parse_subtasks(node["subtask"], agent.plant, *model);
+  for (const Subtask& s : agent.gains.subtasks) {
+    if (s.kind != Subtask::Kind::kNone && n == task_dim) {
+      node["subtask"].fail("a sub-task needs a redundant arm (more joints than task dimensions)");
+    }
   }
   const MatXQ j = model->jacobian(agent.q0);
   if (!((j * j.transpose()).determinant() > kMinDetJJt)) {

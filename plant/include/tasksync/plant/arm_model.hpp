@@ -2,6 +2,8 @@
 // The constant description of a manipulator (STYLE 1): kinematics and ground-truth dynamics as
 // pure functions of explicit state. Nothing here knows of controllers, clocks or networks.
 
+#include <vector>
+
 #include "tasksync/plant/types.hpp"
 
 namespace tasksync {
@@ -12,6 +14,13 @@ struct JointLimits {
   bool contains(const VecQ& q) const {
     return (q.array() >= lower.array()).all() && (q.array() <= upper.array()).all();
   }
+};
+
+/// A point fixed to the arm, in the task frame: position x [m] (size m), its Jacobian dx/dq and
+/// that Jacobian's rate along qdot (m x n each).
+struct ChainPoint {
+  VecX x;
+  MatXQ j, j_dot;
 };
 
 /// A rigid serial manipulator with revolute joints, M(q) q'' + C(q, q') q' + g(q) = u (paper eq. 1),
@@ -41,6 +50,11 @@ class ArmModel {
   /// X, J and dJ/dt at once, as the controller needs them every step. The default calls the
   /// three above; models override it to share one kinematics pass.
   virtual void task_kinematics(const VecQ& q, const VecQ& qdot, VecX& x, MatXQ& j, MatXQ& j_dot) const;
+
+  /// The chain's points base to tip: joint 1's origin to joint n's, then the tip (n + 1), for
+  /// the obstacle-avoidance sub-task. Planar arms and URDF chains give them; the default throws
+  /// std::logic_error (the Omni, never redundant, runs no sub-task).
+  virtual void chain_points(const VecQ& q, const VecQ& qdot, std::vector<ChainPoint>& points) const;
 
   /// Manipulability w(q) = det(J J^T), its gradient dw/dq (size n) and the gradient's rate of
   /// change d/dt (dw/dq) = (d^2 w / dq^2) qdot (size n), for the manipulability sub-task.

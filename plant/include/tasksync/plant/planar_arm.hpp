@@ -35,6 +35,7 @@ class PlanarArmModel final : public ArmModel {
   VecX forward_kinematics(const VecQ& q) const override;
   MatXQ jacobian(const VecQ& q) const override;
   MatXQ jacobian_derivative(const VecQ& q, const VecQ& qdot) const override;
+  void chain_points(const VecQ& q, const VecQ& qdot, std::vector<ChainPoint>& points) const override;
   double manipulability(const VecQ& q, const VecQ& qdot, VecQ& gradient,
                         VecQ& gradient_rate) const override;
   MatQQ mass_matrix(const VecQ& q) const override;

@@ -36,6 +36,10 @@ class UrdfArmModel final : public ArmModel {
   MatXQ jacobian(const VecQ& q) const override;
   MatXQ jacobian_derivative(const VecQ& q, const VecQ& qdot) const override;
   void task_kinematics(const VecQ& q, const VecQ& qdot, VecX& x, MatXQ& j, MatXQ& j_dot) const override;
+  /// Body k's frame origin (joint k's origin for a revolute joint) and the tip; column c <= k is
+  /// z_c x (o_k - o_c) (revolute) or z_c (prismatic), its rate z_c' x (o_k - o_c) + z_c x (o_k' - o_c')
+  /// or z_c', as for the tip.
+  void chain_points(const VecQ& q, const VecQ& qdot, std::vector<ChainPoint>& points) const override;
   /// w = det(J J^T); dw/dq_k = 2 w tr((J J^T)^-1 J (dJ/dq_k)^T) with dJ/dq_k from the joint axes
   /// (the kinematic Hessian, e.g. Haviland & Corke 2023, "Manipulator differential kinematics
   /// II", eq. 8), and its exact rate from the axes' rates.

@@ -16,7 +16,7 @@ struct ControllerGains {
   VecX lambda;     ///< Lambda diagonal, size m [1/s]
   VecX kj;         ///< K_J diagonal, size m [N/m]
   VecP gamma_inv;  ///< Gamma^-1 diagonal, size p
-  Subtask subtask;
+  std::vector<Subtask> subtasks;  ///< the null-space terms, summed (eq. 20-21)
 };
 
 /// Mutable state: the estimate Theta_hat and every signal of the current step, kept for the
