@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <map>
 
 #include "run_helpers.hpp"
@@ -17,7 +19,7 @@ class PaperClaims : public ::testing::Test {
   static void SetUpTestSuite() {
     runs_ = new test::SimRuns;
     for (const char* name : {"paper-sim-nosync", "paper-sim-sync", "paper-sim-delay17", "paper-sim-delay25",
-                             "paper-sim-nosubtask", "paper-sim-delay25-jitter"}) {
+                             "paper-sim-nosubtask", "paper-sim-delay25-jitter", "paper-sim-delay25-obstacle"}) {
       runs_->add(name, std::string(name) + ".yaml");
     }
     runs_->add("arrival-order", "paper-sim-delay25-jitter.yaml",
@@ -111,6 +113,39 @@ TEST_F(PaperClaims, JitterBufferKeepsEq22WhereArrivalOrderBreaksIt) {
   }
   const nlohmann::json& naive = run("arrival-order").summary;
   for (const auto& link : naive["links"]) EXPECT_GT(link["effective_delay_rate_max"].get<double>(), 10.0) << link;
+}
+
+// Issue 28: agent 1's elbow (joint 2's origin) passes a sphere. Without obstacle avoidance
+// (paper-sim-delay25) it comes closer than the clearance; with it (paper-sim-delay25-obstacle) it
+// keeps the clearance, and every agent's tracking and every pair's sync error stay within 10 % of
+// the run without it. The elbow from q_11 and l_1 alone, not from the sub-task's chain points.
+TEST_F(PaperClaims, ObstacleAvoidanceKeepsTheElbowClearWithoutCostingTracking) {
+  const Scenario s = load_scenario(test::scenario_path("paper-sim-delay25-obstacle.yaml"));
+  const Subtask& term = s.agents[0].gains.subtasks.at(1);
+  ASSERT_EQ(term.kind, Subtask::Kind::kObstacleAvoidance);
+  const Obstacle& sphere = term.obstacles.at(0);
+  const double l1 = s.agents[0].plant.links[0].length;
+  const auto closest = [&](const Run& r) {
+    double out = std::numeric_limits<double>::infinity();
+    for (double q : joint_after(r, 1, "q0", 0.0)) {
+      const VecX elbow = l1 * Eigen::Vector2d(std::cos(q), std::sin(q));
+      out = std::min(out, (elbow - sphere.centre).norm() - sphere.radius);
+    }
+    return out;
+  };
+  const Run& without = run("paper-sim-delay25");
+  const Run& with = run("paper-sim-delay25-obstacle");
+  EXPECT_LT(closest(without), term.clearance);
+  EXPECT_GE(closest(with), term.clearance);
+  for (const auto& [id, agent] : with.summary["agents"].items()) {
+    const double base = without.summary["agents"][id]["tracking_error_rms_after_5s"];
+    EXPECT_LE(agent["tracking_error_rms_after_5s"].get<double>(), 1.1 * base) << "agent " << id;
+  }
+  ASSERT_EQ(with.summary["pairs"].size(), without.summary["pairs"].size());
+  for (size_t k = 0; k < with.summary["pairs"].size(); ++k) {
+    const double base = without.summary["pairs"][k]["sync_error_rms"];
+    EXPECT_LE(with.summary["pairs"][k]["sync_error_rms"].get<double>(), 1.1 * base) << with.summary["pairs"][k];
+  }
 }
 
 }  // namespace
