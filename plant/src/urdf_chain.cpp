@@ -2,8 +2,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <console_bridge/console.h>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/tree.hpp>
@@ -123,6 +126,56 @@ void check_inertial(const std::string& file, const urdf::Link& link) {
   }
 }
 
+/// The file's text, refused before it is parsed when it is no regular file (a device or a FIFO
+/// would be read for ever), too large, or nested too deep for TinyXML's recursion.
+std::string read_urdf(const std::string& file) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error)) fail(file, "cannot read the file (not a regular file)");
+  const std::uintmax_t bytes = std::filesystem::file_size(file, error);
+  if (error) fail(file, "cannot read the file");
+  if (bytes > kMaxUrdfFileBytes) {
+    fail(file, std::to_string(bytes) + " bytes, more than the " + std::to_string(kMaxUrdfFileBytes) +
+                   " a URDF file may have");
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) fail(file, "cannot read the file");
+  return text.str();
+}
+
+/// The deepest element nesting of an XML text, counted as TinyXML descends: each start tag that
+/// is not empty (`<a>`, not `<a/>`) one level down until its end tag; comments, CDATA,
+/// declarations and quoted attribute values skipped. Stops counting past `limit`.
+int nesting_depth(const std::string& xml, int limit) {
+  int depth = 0, deepest = 0;
+  const auto skip_past = [&](std::size_t from, const char* end) {
+    const std::size_t at = xml.find(end, from);
+    return at == std::string::npos ? xml.size() : at + std::strlen(end);
+  };
+  for (std::size_t i = xml.find('<'); i < xml.size() && deepest <= limit; i = xml.find('<', i)) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skip_past(i + 4, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_past(i + 9, "]]>");
+    } else if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      i = skip_past(i + 2, ">");
+    } else if (xml.compare(i, 2, "</") == 0) {
+      depth = std::max(0, depth - 1);
+      i = skip_past(i + 2, ">");
+    } else {
+      char quote = 0;
+      std::size_t k = i + 1;
+      for (; k < xml.size() && (quote || xml[k] != '>'); ++k) {
+        if (quote ? xml[k] == quote : xml[k] == '"' || xml[k] == '\'') quote = quote ? 0 : xml[k];
+      }
+      if (k < xml.size() && xml[k - 1] != '/') deepest = std::max(deepest, ++depth);
+      i = k + 1;
+    }
+  }
+  return deepest;
+}
+
 /// urdfdom's console_bridge messages while it parses one file: warnings and below in tasksync's
 /// log format, errors kept for the refusal (urdfdom 3 logs a bad <inertial> and keeps the link
 /// with zeros in it, so its errors are the only sign).
@@ -202,6 +255,29 @@ void check_tree(const urdf::ModelInterface& model, const std::string& file) {
   }
 }
 
+/// urdfdom's model, cut apart when it goes: each link holds its children by shared_ptr, so a joint
+/// whose child is its own parent (or any loop) kept its links alive for ever (LeakSanitizer, under
+/// the URDF fuzz target).
+class ParsedModel {
+ public:
+  explicit ParsedModel(urdf::ModelInterfaceSharedPtr model) : model_(std::move(model)) {}
+  ~ParsedModel() {
+    if (!model_) return;
+    for (const auto& [name, link] : model_->links_) {
+      link->child_links.clear();
+      link->child_joints.clear();
+    }
+  }
+  ParsedModel(const ParsedModel&) = delete;
+  ParsedModel& operator=(const ParsedModel&) = delete;
+  const urdf::ModelInterfaceSharedPtr& operator->() const { return model_; }
+  const urdf::ModelInterface& operator*() const { return *model_; }
+  explicit operator bool() const { return model_ != nullptr; }
+
+ private:
+  urdf::ModelInterfaceSharedPtr model_;
+};
+
 /// The joints from `root` down to `tip`, in that order.
 std::vector<urdf::JointConstSharedPtr> path_to(const urdf::ModelInterface& model, const std::string& file,
                                                const std::string& root, const std::string& tip) {
@@ -255,16 +331,28 @@ void check_mass_matrix(const std::string& file, const SerialChain& chain, const 
 
 UrdfChain load_urdf_chain(const std::string& file, const std::string& root, const std::string& tip,
                           const Eigen::Vector3d& gravity) {
-  if (!std::ifstream(file)) fail(file, "cannot read the file");
-  urdf::ModelInterfaceSharedPtr model;
+  const std::string xml = read_urdf(file);
+  if (nesting_depth(xml, kMaxUrdfDepth) > kMaxUrdfDepth) {
+    fail(file, "elements nested more than " + std::to_string(kMaxUrdfDepth) + " deep, the most a URDF may nest");
+  }
   std::string errors;
+  urdf::ModelInterfaceSharedPtr parsed;
   {
     UrdfdomLog urdfdom;  // until the parse returns
-    model = urdf::parseURDFFile(file);
+    parsed = urdf::parseURDF(xml);
     errors = urdfdom.errors();
   }
+  const ParsedModel model(std::move(parsed));
   if (!model || !errors.empty()) {
     fail(file, "does not parse as URDF (urdfdom: " + (errors.empty() ? "no reason given" : errors) + ")");
+  }
+  if (model->links_.size() > kMaxUrdfLinks) {
+    fail(file, std::to_string(model->links_.size()) + " <link> elements, more than the " +
+                   std::to_string(kMaxUrdfLinks) + " a URDF may have");
+  }
+  if (model->joints_.size() > kMaxUrdfJoints) {
+    fail(file, std::to_string(model->joints_.size()) + " <joint> elements, more than the " +
+                   std::to_string(kMaxUrdfJoints) + " a URDF may have");
   }
   check_tree(*model, file);
   UrdfChain out;
