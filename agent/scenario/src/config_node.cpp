@@ -62,17 +62,26 @@ bool valid_utf8(const std::string& text) {
 
 }  // namespace
 
-YAML::Node ConfigNode::load_file(const std::string& file) {
+std::string file_refusal(const std::string& file, std::uintmax_t max_bytes, const std::string& what) {
   std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(file, error);
+  if (!std::filesystem::exists(status)) return "cannot read the file";
+  if (!std::filesystem::is_regular_file(status)) return "cannot read the file: not a regular file";
   const std::uintmax_t bytes = std::filesystem::file_size(file, error);
-  if (!error && bytes > kMaxConfigFileBytes) {
-    throw ConfigError(file + ": " + std::to_string(bytes) + " bytes, more than the " +
-                      std::to_string(kMaxConfigFileBytes) + " a configuration file may have");
+  if (error) return "cannot read the file";
+  if (bytes > max_bytes) {
+    return std::to_string(bytes) + " bytes, more than the " + std::to_string(max_bytes) + " " + what + " may have";
   }
+  return "";
+}
+
+YAML::Node ConfigNode::load_file(const std::string& file) {
+  const std::string refusal = file_refusal(file, kMaxConfigFileBytes, "a configuration file");
+  if (!refusal.empty()) throw ConfigError(file + ": " + refusal);
   std::vector<YAML::Node> documents;
   try {
     std::ifstream in(file);
-    if (!in || std::filesystem::is_directory(file)) throw ConfigError(file + ": cannot read the file");
+    if (!in) throw ConfigError(file + ": cannot read the file");
     documents = YAML::LoadAll(in);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ":" +

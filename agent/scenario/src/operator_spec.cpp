@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tasksync/scenario/config_node.hpp"
+
 namespace tasksync {
 
 void OperatorSpec::check(double dt) const {
@@ -35,6 +37,8 @@ std::string operator_csv_header(int task_dim) {
 }
 
 std::vector<OperatorTraceRow> read_operator_trace(const std::string& file, int task_dim) {
+  const std::string refusal = file_refusal(file, kMaxDataFileBytes, "an operator trace");
+  if (!refusal.empty()) throw std::runtime_error(file + ": " + refusal);
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file + ": cannot read the operator trace");
   std::vector<OperatorTraceRow> rows;
@@ -77,6 +81,8 @@ std::vector<OperatorTraceRow> read_operator_trace(const std::string& file, int t
 }
 
 std::vector<ScriptedFrame> read_operator_script(const std::string& file) {
+  const std::string refusal = file_refusal(file, kMaxDataFileBytes, "an operator script");
+  if (!refusal.empty()) throw std::runtime_error(file + ": " + refusal);
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file + ": cannot read the operator script");
   std::vector<ScriptedFrame> frames;

@@ -339,9 +339,28 @@ void check_trajectory(const Scenario& s, const ConfigNode& root, const std::map<
     traj["offset"].fail("expected " + std::to_string(m0) + " axes, the agents' task space (" + first.plant.type_name() +
                         " moves in " + std::to_string(m0) + "-D), got " + std::to_string(s.trajectory.dim()));
   }
-  // Workspace: sample Xd every 10 ms over the run.
+  // Workspace: sample Xd every 10 ms, over one period when the path repeats (every moving axis at
+  // one frequency), at most kMaxReachSamples times per agent. A fleet's URDF and Omni members share
+  // their template's plant (fleet.perturb changes planar arms only): one check per template.
+  double horizon = s.duration, frequency = 0.0;
+  bool periodic = true;
+  for (int a = 0; a < s.trajectory.dim(); ++a) {
+    const double w = std::abs(s.trajectory.omega[a]);
+    if (s.trajectory.amplitude[a] == 0.0 || w == 0.0) continue;
+    periodic = periodic && (frequency == 0.0 || w == frequency);
+    frequency = w;
+  }
+  if (periodic) horizon = frequency > 0.0 ? std::min(horizon, 2.0 * M_PI / frequency) : 0.0;
+  const double step = std::max(0.01, horizon / static_cast<double>(kMaxReachSamples));
+  std::set<std::string> checked_templates;
   for (size_t i = 0; i < s.agents.size(); ++i) {
-    for (double t = 0.0; t <= s.duration + 1e-12; t += 0.01) {
+    const auto from_template = template_of.find(s.agents[i].id);
+    if (from_template != template_of.end() && s.agents[i].plant.type != PlantSpec::Type::kPlanarArm &&
+        !checked_templates.insert(from_template->second.path()).second) {
+      continue;
+    }
+    for (long k = 0; k * step <= horizon + 1e-12; ++k) {
+      const double t = static_cast<double>(k) * step;
       const VecX xd = s.trajectory.at(t).x;
       if (!reachable(s.agents[i].plant, xd)) {
         std::ostringstream reach;
@@ -362,6 +381,8 @@ void check_trajectory(const Scenario& s, const ConfigNode& root, const std::map<
 /// A trace file of "t, delay" lines [s] (a header line and '#' comments are skipped).
 std::vector<netem::TracePoint> read_trace(const ConfigNode& node, const std::string& scenario_file) {
   const std::filesystem::path path = std::filesystem::path(scenario_file).parent_path() / node.text();
+  const std::string refusal = file_refusal(path.string(), kMaxDataFileBytes, "a trace file");
+  if (!refusal.empty()) node.fail("the trace file " + path.string() + ": " + refusal);
   std::ifstream in(path);
   if (!in) node.fail("cannot read the trace file " + path.string());
   std::vector<netem::TracePoint> points;
@@ -439,6 +460,11 @@ void check_ranges(const Scenario& s) {
   positive(s.duration, "duration");
   positive(s.dt, "dt");
   positive(s.wire_max_abs_value, "wire.max_abs_value");
+  if (!(s.duration / s.dt <= static_cast<double>(kMaxSteps))) {  // before steps() rounds it to a long
+    std::ostringstream got;
+    got << "expected at most " << kMaxSteps << " control steps dt, got " << s.duration / s.dt;
+    throw FieldError("duration", got.str());
+  }
   if (std::abs(s.steps() * s.dt - s.duration) > 1e-9 * s.duration) {
     throw FieldError("duration", "expected a whole number of control steps dt");
   }

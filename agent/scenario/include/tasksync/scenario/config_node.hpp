@@ -27,12 +27,22 @@ inline constexpr std::uintmax_t kMaxConfigFileBytes = 1 << 20;
 /// them: a few hundred bytes of nested aliases would otherwise expand to gigabytes.
 inline constexpr long kMaxConfigNodes = 200000;
 
+/// The most bytes a file a scenario names for its data may have: a delay trace, an operator
+/// trace (operator.csv) or an operator script. 16 MiB holds a delay trace of 1.5 million points
+/// (a quarter of an hour at 1 kHz) in about 50 MB once read.
+inline constexpr std::uintmax_t kMaxDataFileBytes = 16 << 20;
+
+/// Why a file a scenario reads may not be read, or "" if it may: it must be a regular file (a
+/// device such as /dev/zero, or a FIFO, would be read for ever) of at most `max_bytes` bytes;
+/// `what` names the limit ("a configuration file").
+std::string file_refusal(const std::string& file, std::uintmax_t max_bytes, const std::string& what);
+
 /// A YAML node with its location, for messages "FILE: FIELD: expected ...".
 class ConfigNode {
  public:
   ConfigNode(YAML::Node node, std::string file, std::string path);
 
-  /// Parses a file. @throws ConfigError if unreadable, larger than kMaxConfigFileBytes, malformed
+  /// Parses a file. @throws ConfigError if unreadable, not a regular file, larger than kMaxConfigFileBytes, malformed
   /// (with line and column), more than one YAML document, or more than kMaxConfigNodes nodes
   /// once its aliases are expanded.
   static YAML::Node load_file(const std::string& file);

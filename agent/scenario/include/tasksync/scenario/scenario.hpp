@@ -22,6 +22,12 @@ namespace tasksync {
 /// The most incoming links an agent takes: the runtime's per-link arrays (AgentNode, the
 /// telemetry) are sized by it, and the loader refuses a graph that needs more.
 inline constexpr int kMaxIncomingLinks = 16;
+/// The most control steps a run may have (duration / dt): 11.6 days at 1 kHz; beyond it the count
+/// no longer fits the step counters' arithmetic with room to spare, and a duration is a typo.
+inline constexpr long kMaxSteps = 1'000'000'000;
+/// The most points of Xd the reach check tests per agent: every 10 ms over 20 s of path, spread
+/// more thinly over a longer non-repeating one, so that a long run costs `check` no more.
+inline constexpr long kMaxReachSamples = 2000;
 
 struct AgentSpec {
   int id = 0;                      ///< user-facing id (the paper's agent number)
