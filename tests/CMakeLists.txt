@@ -130,11 +130,21 @@ endforeach()
 tasksync_test(allocation_tests runtime/allocation_test.cpp RUNTIME tasksync_wire_checked)
 target_link_libraries(allocation_tests PRIVATE tasksync::transport)
 
-# The libFuzzer target under ASan + UBSan, in a clang build of its own next to this one, for at
-# least 10^5 inputs (tests/fuzz/run_fuzzer.sh, docs/reliability.md). Serial: it compiles with
-# both cores, and the real-time tests must not share them.
+# The libFuzzer targets under ASan + UBSan, in one clang build of their own next to this one,
+# each for its CI count of inputs (tests/fuzz/run_fuzzer.sh, docs/reliability.md). Serial: the
+# first compiles with both cores, and the real-time tests must not share them; the others find
+# the build made.
 add_test(NAME fuzz.receive_path COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz)
 set_tests_properties(fuzz.receive_path PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 3000)
+foreach(surface scenario set urdf campaign operator)
+  add_test(NAME fuzz.${surface} COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz)
+  set_tests_properties(fuzz.${surface} PROPERTIES LABELS fuzz RUN_SERIAL TRUE TIMEOUT 3000 ENVIRONMENT TARGET=${surface})
+endforeach()
+# The fuzz targets' findings (tests/fuzz/regressions), replayed through the same entry points in
+# this build, in every CI run.
+tasksync_test(fuzz_regression_tests fuzz/regression_test.cpp RUNTIME tasksync::campaign)
+target_link_libraries(fuzz_regression_tests PRIVATE tasksync::distributed)
+target_compile_definitions(fuzz_regression_tests PRIVATE TASKSYNC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(bench)
 add_subdirectory(netns)
