@@ -28,6 +28,24 @@ bool within_node_budget(const YAML::Node& node, long& budget) {
   return true;
 }
 
+/// The path of the first mapping key that is not a scalar (`{[]: 1}`), "" if none: every reader
+/// names a field by its key's text, and yaml-cpp's conversion of such a key threw an exception of
+/// its own that named neither the file nor the field. Walks what within_node_budget has bounded.
+std::string non_scalar_key(const YAML::Node& node, const std::string& path) {
+  if (node.IsMap()) {
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) return path.empty() ? "(top level)" : path;
+      const std::string at = path.empty() ? entry.first.Scalar() : path + "." + entry.first.Scalar();
+      if (std::string found = non_scalar_key(entry.second, at); !found.empty()) return found;
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      if (std::string found = non_scalar_key(node[i], path + "[" + std::to_string(i) + "]"); !found.empty()) return found;
+    }
+  }
+  return "";
+}
+
 /// Whether `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most
 /// U+10FFFF).
 bool valid_utf8(const std::string& text) {
@@ -93,6 +111,9 @@ YAML::Node ConfigNode::load_file(const std::string& file) {
   if (!within_node_budget(root, budget)) {
     throw ConfigError(file + ": more than " + std::to_string(kMaxConfigNodes) +
                       " YAML nodes once its aliases are expanded, the most a configuration file may have");
+  }
+  if (const std::string at = non_scalar_key(root, ""); !at.empty()) {
+    throw ConfigError(file + ": " + at + ": expected text keys, got a list or a mapping as a key");
   }
   return root;
 }
@@ -299,6 +320,9 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
   if (!within_node_budget(value, budget)) {
     throw ConfigError("--set " + key + ": more than " + std::to_string(kMaxConfigNodes) +
                       " YAML nodes once its aliases are expanded");
+  }
+  if (!non_scalar_key(value, "").empty()) {
+    throw ConfigError("--set " + key + ": expected text keys in the value, got a list or a mapping as a key");
   }
   std::vector<std::string> parts;
   std::stringstream stream(key);
