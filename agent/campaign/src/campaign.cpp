@@ -138,10 +138,21 @@ YAML::Node point_tree(const Campaign& c, const std::vector<std::string>& sets) {
 }
 
 /// The seed entries of repeat r > 0: every seed the tree has, plus r (docs/campaigns.md#repeats).
-std::vector<std::string> repeat_seed_sets(const YAML::Node& tree, int r) {
+/// @throws ConfigError naming `file` and the seed when one is no integer: yaml-cpp's conversion
+/// threw an exception of its own, which named nothing.
+std::vector<std::string> repeat_seed_sets(const YAML::Node& tree, int r, const std::string& file) {
   if (r == 0) return {};
+  const auto integer = [&](const YAML::Node& node, const std::string& key, long& value) {
+    if (!node || !node.IsScalar()) return false;
+    if (!YAML::convert<long>::decode(node, value)) {
+      throw ConfigError(file + ": repeat: the scenario's " + key + " '" + node.Scalar() +
+                        "' is not an integer, so the repeats cannot move it");
+    }
+    return true;
+  };
   const YAML::Node top = tree.IsMap() ? tree["seed"] : YAML::Node();
-  const long base = top && top.IsScalar() ? top.as<long>() : kDefaultScenarioSeed;
+  long base = kDefaultScenarioSeed;
+  integer(top, "seed", base);
   std::vector<std::string> sets{"seed=" + std::to_string(base + r)};
   for (const std::vector<std::string>& path : kSeedPaths) {
     YAML::Node node = YAML::Clone(tree);
@@ -151,7 +162,7 @@ std::vector<std::string> repeat_seed_sets(const YAML::Node& tree, int r) {
       if (!node) break;
       key += (key.empty() ? "" : ".") + segment;
     }
-    if (node && node.IsScalar()) sets.push_back(key + "=" + std::to_string(node.as<long>() + r));
+    if (long seed = 0; integer(node, key, seed)) sets.push_back(key + "=" + std::to_string(seed + r));
   }
   return sets;
 }
@@ -259,7 +270,7 @@ std::vector<Point> expand_points(const Campaign& c) {
       p.index = static_cast<int>(points.size());
       p.repeat = r;
       if (tree) {
-        for (std::string& s : repeat_seed_sets(*tree, r)) p.sets.push_back(std::move(s));
+        for (std::string& s : repeat_seed_sets(*tree, r, c.file.string())) p.sets.push_back(std::move(s));
       }
       try {
         p.run_id = derive_run_id(load_scenario(c.scenario.string(), p.sets));
