@@ -89,8 +89,12 @@ runs=${RUNS:-$runs}
 existing=()
 for dir in "${corpus[@]}"; do [ -d "$dir" ] && existing+=("$dir"); done
 
-# urdfdom's own leak on some files it refuses (lsan_suppressions.txt).
+# urdfdom's own leak on some files it refuses (lsan_suppressions.txt). A quarantine of freed
+# blocks of 64 MB, not ASan's 256: the scenario targets' heap is large (shipped fleets, URDF arms),
+# and with the default their resident memory neared -rss_limit_mb and LeakSanitizer's scans of it
+# took minutes.
 export LSAN_OPTIONS=suppressions=$root/tests/fuzz/lsan_suppressions.txt${LSAN_OPTIONS:+:$LSAN_OPTIONS}
+[ "$target" = receive ] || export ASAN_OPTIONS=quarantine_size_mb=64${ASAN_OPTIONS:+:$ASAN_OPTIONS}
 log=$build/fuzz-$target.log
 set +e
 "$build/tests/fuzz/tasksync_${target}_fuzzer" -runs="$runs" -max_total_time="${MAX_SECONDS:-2100}" -max_len="$max_len" \
