@@ -130,7 +130,9 @@ void check_inertial(const std::string& file, const urdf::Link& link) {
 /// would be read for ever), too large, or nested too deep for TinyXML's recursion.
 std::string read_urdf(const std::string& file) {
   std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) fail(file, "cannot read the file (not a regular file)");
+  const std::filesystem::file_status status = std::filesystem::status(file, error);
+  if (!std::filesystem::exists(status)) fail(file, "cannot read the file");
+  if (!std::filesystem::is_regular_file(status)) fail(file, "cannot read the file: not a regular file");
   const std::uintmax_t bytes = std::filesystem::file_size(file, error);
   if (error) fail(file, "cannot read the file");
   if (bytes > kMaxUrdfFileBytes) {

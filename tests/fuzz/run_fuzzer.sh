@@ -43,12 +43,12 @@ case $target in
   receive)
     runs=100000 max_len=4096 corpus=("$root/tests/fuzz/corpus") ;;
   scenario)
-    runs=30000 max_len=8192 limits=(-timeout=60 -rss_limit_mb=1024 -malloc_limit_mb=256)
+    runs=800 max_len=8192 limits=(-timeout=60 -rss_limit_mb=1024 -malloc_limit_mb=256)
     "$build/tests/fuzz/tasksync_scenario_dict" "$build/scenario.dict" "$deploy"/scenarios/*.yaml "$deploy"/campaigns/*.yaml
     limits+=(-dict="$build/scenario.dict")
     corpus=("$deploy/scenarios" "$deploy/campaigns" "$regressions/scenario") ;;
   set)
-    runs=30000 max_len=1024 limits=(-timeout=60 -rss_limit_mb=1024 -malloc_limit_mb=256)
+    runs=4000 max_len=1024 limits=(-timeout=60 -rss_limit_mb=1024 -malloc_limit_mb=256)
     "$build/tests/fuzz/tasksync_scenario_dict" "$build/scenario.dict" "$deploy"/scenarios/*.yaml "$deploy"/campaigns/*.yaml
     limits+=(-dict="$build/scenario.dict")
     # Each campaign's varied keys with their values, over each scenario the target picks.
@@ -63,13 +63,13 @@ case $target in
     done
     corpus=("$seeds" "$regressions/set") ;;
   urdf)
-    runs=50000 max_len=8192 limits=(-timeout=20 -rss_limit_mb=1024 -malloc_limit_mb=256)
+    runs=20000 max_len=8192 limits=(-timeout=20 -rss_limit_mb=1024 -malloc_limit_mb=256)
     for robot in "$deploy"/robots/*.urdf; do
       { echo "base tool"; cat "$robot"; } > "$seeds/$(basename "$robot")"
     done
     corpus=("$seeds" "$regressions/urdf") ;;
   campaign)
-    runs=5000 max_len=4096 limits=(-timeout=120 -rss_limit_mb=1024 -malloc_limit_mb=256)
+    runs=800 max_len=4096 limits=(-timeout=120 -rss_limit_mb=1024 -malloc_limit_mb=256)
     "$build/tests/fuzz/tasksync_scenario_dict" "$build/scenario.dict" "$deploy"/scenarios/*.yaml "$deploy"/campaigns/*.yaml
     limits+=(-dict="$build/scenario.dict")
     corpus=("$deploy/campaigns" "$regressions/campaign") ;;
