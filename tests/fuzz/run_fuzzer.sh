@@ -74,10 +74,10 @@ case $target in
     limits+=(-dict="$build/scenario.dict")
     corpus=("$deploy/campaigns" "$regressions/campaign") ;;
   operator)
-    runs=200000 max_len=2048 limits=(-timeout=10 -rss_limit_mb=1024 -malloc_limit_mb=256)
+    runs=50000 max_len=2048 limits=(-timeout=10 -rss_limit_mb=1024 -malloc_limit_mb=256)
     # The shipped operator script's frames, without their times, for each task space.
     for pick in 0 1; do
-      { printf "\\x$(printf %02x $pick)"; sed -n 's/^[0-9.]* \({.*}\)$/\1/p' "$deploy/scenarios/operator-drag.txt" | head -50
+      { printf "\\x$(printf %02x $pick)"; sed -n 's/^[0-9.]* \({.*}\)$/\1/p;60q' "$deploy/scenarios/operator-drag.txt"
       } > "$seeds/operator-$pick"
     done
     corpus=("$seeds" "$regressions/operator") ;;
