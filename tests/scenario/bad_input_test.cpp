@@ -33,6 +33,8 @@ const BadInput kBadInputs[] = {
     {"paper-sim-sync.yaml", {"duration=abc"}, "duration", "expected a finite number, got 'abc'"},
     {"paper-sim-sync.yaml", {"dt=0"}, "dt", "expected a positive number"},
     {"paper-sim-sync.yaml", {"dt=0.0007"}, "duration", "whole number of control steps"},
+    {"paper-sim-sync.yaml", {"duration=1e9"}, "duration", "expected at most 1000000000 control steps dt, got 1e+12"},
+    {"paper-sim-delay25.yaml", {"links.0.delay={trace: /dev/zero}"}, "links[0].delay.trace", "cannot read the file: not a regular file"},
     {"paper-sim-sync.yaml", {"seed=-2"}, "seed", "expected an integer >= 0"},
     {"paper-sim-sync.yaml", {"seed=1.5"}, "seed", "expected an integer"},
     {"paper-sim-sync.yaml", {"integrator.substeps=0"}, "integrator.substeps", "expected an integer >= 1"},
