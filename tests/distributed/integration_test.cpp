@@ -645,7 +645,9 @@ TEST(Distributed, OperatorRecordedInRealTimeReplaysInSimAndVirtualClock) {
 
 // A flood of operator frames (10 000 in 0.22 s, a script as the page would send them) costs DDS
 // at most the leader's rate (operator-target: 100/s): the coordinator keeps the newest, counts
-// the ones it replaced and never queues them. The leader still gets the burst's last command.
+// the ones it replaced and never queues them. Under the virtual clock the coordinator's scenario
+// time trails the agents' by a collect pass or more, so which commands the leader applies before
+// its run ends is not fixed (docs/operator.md); OperatorConsoleTest pins that the newest goes out.
 TEST(Distributed, OperatorFloodIsCutToTheLeadersRateBeforeDds) {
   const test::TempDir dir;
   const std::filesystem::path script = dir.path() / "flood.txt";
@@ -665,13 +667,11 @@ TEST(Distributed, OperatorFloodIsCutToTheLeadersRateBeforeDds) {
   EXPECT_EQ(op["frames"], kFrames);
   const long sent = op["frames_sent"].get<long>();
   EXPECT_GE(sent, 1);
-  EXPECT_LE(sent, 0.22 / 0.01 + 2) << op;  // one per 10 ms of scenario time, plus the burst's last
+  // Sent at scenario times in [1, 2] s, at least 10 ms apart.
+  EXPECT_LE(sent, (2.0 - 1.0) / 0.01 + 1) << op;
+  // Every valid frame was sent or replaced by a newer one: none waits at the end, none is queued.
   EXPECT_EQ(op["frames_superseded"].get<long>(), kFrames - sent) << op;
   EXPECT_LE(op["received"].get<long>(), sent);
-  // The newest frame reached the leader: its last applied command is the script's last target.
-  const test::Csv csv = test::read_csv(dir.path() / "run" / "operator.csv");
-  ASSERT_GT(csv.rows(), 0u);
-  EXPECT_NEAR(csv.columns.at("target1").back(), 0.9 + 1e-5 * (kFrames - 1), 1e-9);
 }
 
 // Force mode replays the same way: the shipped recording (commands are positions in either mode)
