@@ -41,10 +41,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     begin = end + 1;
     if (frame.size() > StatusServer::kMaxClientFrame) continue;
     ++frames;
-    const bool valid = console.submit(frame);
-    // Frames 1 ms apart against the leader's rate: some go out, the others are superseded.
+    console.submit(frame);
+    // Frames 1 ms apart against the leader's rate: some go out (the newest valid one, which may
+    // have come before this frame), the others are superseded.
     const std::optional<OperatorCommand> c = console.next(0.001 * frames, 1'700'000'000'000'000'000 + frames);
-    require(!c || valid, "a command only after a valid frame");
     if (!c) continue;
     require(c->seq == commands, "commands numbered in sequence");
     require(c->target.size() == m && c->target.allFinite(), "a target of m finite numbers");
